@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(lab4)
+
+find_package(catkin REQUIRED COMPONENTS
+  message_generation std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs)
+
+catkin_python_setup()
+
+file(GLOB LAB4_MSGS RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
+add_message_files(FILES ${LAB4_MSGS})
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs sensor_msgs
+  visualization_msgs)
+
+file(GLOB LAB4_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
+catkin_install_python(PROGRAMS ${LAB4_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch config data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # Every node-level test is a .test file in test/rostest; unit tests run under pytest.
+  file(GLOB LAB4_ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  foreach(t ${LAB4_ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+endif()

@@ -1,0 +1,3 @@
+# Everything the camera recognises in one simulation step.
+Header header
+RecognizedObject[] objects

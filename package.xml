@@ -1,0 +1,34 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>lab4</name>
+  <version>0.1.0</version>
+  <description>
+    Grid (histogram Bayes filter) localization on the CSE 468/568 lab4.bag AprilTag run, and a
+    kinematic stand-in for the FAIRIS/Webots maze arena with CDA 4621 Lab 4 Task 1 and Task 2
+    controllers.
+  </description>
+  <maintainer email="lab4@example.org">lab4 developers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <build_depend>message_generation</build_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+
+  <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+</package>

@@ -1,0 +1,46 @@
+"""ROS node: publish the AprilTag detections of a bag in the robot frame as lab4/TagObservation."""
+import sys
+
+import rospy
+from geometry_msgs.msg import Point
+
+from lab4.bag_reader import BagError, TagEvent, read_bag
+from lab4.msg import TagObservation
+
+
+class TagFramesNode(object):
+    """Reads ~bag and publishes every non-empty detection array on `tags_robot`, in stamp order."""
+
+    def __init__(self):
+        self.bag = rospy.get_param('~bag')
+        self.odom_topic = rospy.get_param('~odom_topic', '/odom')
+        self.tag_topic = rospy.get_param('~tag_topic', '/tag_detections')
+        self.frame_id = rospy.get_param('~frame_id', 'base_footprint')
+        self.pub = rospy.Publisher('tags_robot', TagObservation, queue_size=1000)
+
+    def run(self):
+        try:
+            stream = read_bag(self.bag, self.odom_topic, self.tag_topic)
+        except BagError as err:
+            rospy.logfatal('error: %s', err)
+            return 2
+        rospy.loginfo(stream.summary())
+        # Give late subscribers (rostest, rostopic echo) a moment to connect before streaming.
+        rospy.sleep(rospy.get_param('~start_delay', 1.0))
+        for event in stream.events:
+            if rospy.is_shutdown():
+                break
+            if isinstance(event, TagEvent):
+                msg = TagObservation(ids=[t[0] for t in event.tags],
+                                     positions=[Point(*t[1:]) for t in event.tags])
+                msg.header.stamp = rospy.Time.from_sec(event.stamp)
+                msg.header.frame_id = self.frame_id
+                self.pub.publish(msg)
+        rospy.loginfo('published %d tag observations', stream.counts['tag_events'])
+        rospy.spin()
+        return 0
+
+
+def main():
+    rospy.init_node('tag_frames')
+    sys.exit(TagFramesNode().run())

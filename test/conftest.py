@@ -1,0 +1,26 @@
+"""Shared fixtures: the package sources first on sys.path, and the course data by path."""
+import os
+import sys
+
+import pytest
+
+PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(PKG_DIR, 'src'))
+
+
+def _data_dir():
+    return os.environ.get('LAB4_DATA_DIR') or os.path.join(PKG_DIR, '..', 'shared', 'data')
+
+
+@pytest.fixture(scope='session')
+def course_data():
+    """Path to the course data folder (LAB4_DATA_DIR, else ../shared/data)."""
+    path = _data_dir()
+    if not os.path.isdir(path):
+        pytest.skip('course data not found at %s (set LAB4_DATA_DIR)' % path)
+    return path
+
+
+@pytest.fixture(scope='session')
+def lab4_bag(course_data):
+    return os.path.join(course_data, 'lab4.bag')

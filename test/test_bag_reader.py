@@ -1,0 +1,74 @@
+import math
+
+import pytest
+
+from lab4.bag_reader import BagError, OdomEvent, TagEvent, read_bag, yaw_from_quaternion
+
+
+@pytest.fixture(scope='module')
+def stream(lab4_bag):
+    return read_bag(lab4_bag)
+
+
+def test_counts_on_lab4_bag(stream):
+    odom = [e for e in stream.events if isinstance(e, OdomEvent)]
+    tags = [e for e in stream.events if isinstance(e, TagEvent)]
+    assert len(odom) == 3384
+    assert len(tags) == 610
+    assert stream.counts['empty_tag_arrays'] == 149
+    assert stream.counts['tag_arrays'] == 759
+    sizes = [len(e.tags) for e in tags]
+    assert [sizes.count(n) for n in (1, 2, 3, 4)] == [420, 93, 81, 16]
+
+
+def test_events_are_time_ordered_by_header_stamp(stream):
+    stamps = [e.stamp for e in stream.events]
+    assert all(a <= b for a, b in zip(stamps, stamps[1:]))
+    # Header stamps, not bag time: the first detection array is older than the first odometry.
+    assert isinstance(stream.events[0], TagEvent)
+
+
+def test_first_odometry_pose_is_origin(stream):
+    first = next(e for e in stream.events if isinstance(e, OdomEvent))
+    assert (first.x, first.y, first.yaw) == (0.0, 0.0, 0.0)
+
+
+def test_tags_are_in_robot_frame(stream):
+    first = stream.events[0]
+    tag_id, x, y, z = first.tags[0]
+    assert tag_id == 30
+    # camera (0.725, 0.049, 2.607) -> robot (2.607, -0.725, 0.049)
+    assert (x, y, z) == pytest.approx((2.60727, -0.72507, 0.04899), abs=1e-5)
+    ids = {t[0] for e in stream.events if isinstance(e, TagEvent) for t in e.tags}
+    assert ids == {0, 4, 8, 9, 10, 11, 12, 13, 30, 33, 37, 39}
+
+
+def test_yaw_from_quaternion():
+    assert yaw_from_quaternion(0, 0, 0, 1) == pytest.approx(0.0)
+    assert yaw_from_quaternion(0, 0, math.sin(0.4), math.cos(0.4)) == pytest.approx(0.8)
+    assert yaw_from_quaternion(0, 0, 1, 0) == pytest.approx(math.pi)
+
+
+def test_truncated_bag(lab4_bag, tmp_path):
+    truncated = tmp_path / 'truncated.bag'
+    with open(lab4_bag, 'rb') as src:
+        truncated.write_bytes(src.read(300000))
+    with pytest.raises(BagError, match='truncated'):
+        read_bag(str(truncated))
+
+
+def test_missing_bag(tmp_path):
+    with pytest.raises(BagError, match='not found'):
+        read_bag(str(tmp_path / 'nope.bag'))
+
+
+def test_not_a_bag(tmp_path):
+    junk = tmp_path / 'junk.bag'
+    junk.write_text('this is not a bag\n')
+    with pytest.raises(BagError, match='cannot read'):
+        read_bag(str(junk))
+
+
+def test_wrong_topic(lab4_bag):
+    with pytest.raises(BagError, match='no topic /odometry'):
+        read_bag(lab4_bag, odom_topic='/odometry')

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The one test command: unit tests under pytest (no ROS master), then the rostest .test files
+# through catkin. Prints a last line "N passed, N failed, N skipped"; exits non-zero on any failure.
+set -uo pipefail
+. "$(dirname "$0")/workspace.sh"
+if [ ! -f "$ws/devel/setup.bash" ]; then
+  echo "error: no built workspace at $ws; run tools/setup.sh first" >&2
+  exit 2
+fi
+set +u; . "$ws/devel/setup.bash"; set -u
+export LAB4_DATA_DIR=${LAB4_DATA_DIR:-$pkg_dir/../shared/data}
+results=$ws/build/test_results
+rm -rf "$results"
+mkdir -p "$results/pytest"
+
+cd "$pkg_dir"
+/usr/bin/python3 -m pytest test -p no:cacheprovider --junitxml="$results/pytest/pytest.xml"
+pytest_rc=$?
+[ $pytest_rc -eq 5 ] && pytest_rc=0   # no test collected is reported by the counts below
+
+(cd "$ws" && catkin_make run_tests)
+catkin_test_results "$results"
+catkin_rc=$?
+
+/usr/bin/python3 "$pkg_dir/tools/count_results.py" "$results"
+count_rc=$?
+[ $pytest_rc -eq 0 ] && [ $catkin_rc -eq 0 ] && [ $count_rc -eq 0 ]
