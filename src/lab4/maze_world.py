@@ -1,0 +1,199 @@
+"""The FAIRIS maze world: walls, landmarks and start poses, and the cell grid derived from them.
+
+A world comes from a FAIRIS maze XML file (`load_fairis_xml`) or is built directly (`World(...)`).
+Cells are square (1 m in the course mazes), numbered 1..rows*cols row-major from the north-west
+corner; the arena is the bounding box of the walls. Nothing here assumes 5x5.
+"""
+import math
+import os
+import xml.etree.ElementTree as ET
+from collections import namedtuple
+
+import numpy as np
+
+DEFAULT_WALL_WIDTH = 0.012
+LANDMARK_RADIUS = 0.25
+
+Wall = namedtuple('Wall', 'x1 y1 x2 y2 width')
+Landmark = namedtuple('Landmark', 'x y height color radius')   # color: (r, g, b) in 0..1
+StartPose = namedtuple('StartPose', 'x y theta')               # theta: rad, CCW from +x (east)
+
+# Wall-table order, and each direction as a unit vector (x east, y north).
+DIRECTIONS = ('W', 'N', 'E', 'S')
+DIRECTION_VECTORS = {'W': (-1, 0), 'N': (0, 1), 'E': (1, 0), 'S': (0, -1)}
+
+
+class MazeError(Exception):
+    """A maze that cannot be used; the message is one line meant for the user."""
+
+
+class World(object):
+    """Walls, landmarks and starts of one arena, with its cell grid and WNES wall table."""
+
+    def __init__(self, walls, landmarks=(), starts=(), cell_size=1.0, name='world'):
+        self.walls = tuple(walls)
+        self.landmarks = tuple(landmarks)
+        self.starts = tuple(starts)
+        self.cell_size = float(cell_size)
+        self.name = name
+        if not self.walls:
+            raise MazeError('%s: no walls, so there is no arena' % name)
+        seg = self.wall_segments
+        self.x_min, self.x_max = float(seg[:, [0, 2]].min()), float(seg[:, [0, 2]].max())
+        self.y_min, self.y_max = float(seg[:, [1, 3]].min()), float(seg[:, [1, 3]].max())
+        cols = (self.x_max - self.x_min) / self.cell_size
+        rows = (self.y_max - self.y_min) / self.cell_size
+        if min(cols, rows) < 1 or abs(cols - round(cols)) > 1e-6 or abs(rows - round(rows)) > 1e-6:
+            raise MazeError('%s: the walls span %.3g x %.3g m, not a whole number of %.3g m cells'
+                            % (name, self.x_max - self.x_min, self.y_max - self.y_min, self.cell_size))
+        self.cols, self.rows = int(round(cols)), int(round(rows))
+        self.wall_table = self._compute_wall_table()
+
+    def __eq__(self, other):
+        return (isinstance(other, World) and self.walls == other.walls
+                and self.landmarks == other.landmarks and self.starts == other.starts
+                and self.cell_size == other.cell_size)
+
+    def __ne__(self, other):
+        return not self == other
+
+    @property
+    def wall_segments(self):
+        """(n, 4) array of x1, y1, x2, y2 per wall."""
+        return np.array([w[:4] for w in self.walls], dtype=float)
+
+    @property
+    def n_cells(self):
+        return self.rows * self.cols
+
+    def cell_center(self, cell):
+        """Centre (x, y) of 1-based cell number `cell`."""
+        self._check_cell(cell)
+        row, col = divmod(cell - 1, self.cols)
+        return (self.x_min + (col + 0.5) * self.cell_size, self.y_max - (row + 0.5) * self.cell_size)
+
+    def cell_centers(self):
+        """(n_cells, 2) array of every cell centre, index c-1 for cell c."""
+        row, col = np.divmod(np.arange(self.n_cells), self.cols)
+        return np.column_stack((self.x_min + (col + 0.5) * self.cell_size,
+                                self.y_max - (row + 0.5) * self.cell_size))
+
+    def cell_at(self, x, y):
+        """1-based cell containing (x, y), or None outside the arena."""
+        col = int(math.floor((x - self.x_min) / self.cell_size))
+        row = int(math.floor((self.y_max - y) / self.cell_size))
+        if 0 <= col < self.cols and 0 <= row < self.rows:
+            return row * self.cols + col + 1
+        return None
+
+    def neighbour(self, cell, direction):
+        """The cell one step towards `direction` ('W', 'N', 'E', 'S'), or None off the grid."""
+        self._check_cell(cell)
+        row, col = divmod(cell - 1, self.cols)
+        dx, dy = DIRECTION_VECTORS[direction]
+        row, col = row - dy, col + dx
+        if 0 <= col < self.cols and 0 <= row < self.rows:
+            return row * self.cols + col + 1
+        return None
+
+    def has_wall(self, cell, direction):
+        self._check_cell(cell)
+        return bool(self.wall_table[cell - 1, DIRECTIONS.index(direction)])
+
+    def open_neighbours(self, cell):
+        """[(direction, cell)] reachable from `cell` in one move, in WNES order."""
+        return [(d, self.neighbour(cell, d)) for d in DIRECTIONS
+                if not self.has_wall(cell, d) and self.neighbour(cell, d) is not None]
+
+    def wall_string(self, cell):
+        """'1100'-style WNES string of a cell, as in the course's wall table."""
+        return ''.join('1' if w else '0' for w in self.wall_table[cell - 1])
+
+    def start(self, index):
+        """Start pose number `index` (0-based) of the file's start list."""
+        if not self.starts:
+            raise MazeError('%s: no start positions (<startPositions> is empty or missing)' % self.name)
+        if not 0 <= index < len(self.starts):
+            raise MazeError('%s: start index %d out of range 0..%d' % (self.name, index, len(self.starts) - 1))
+        return self.starts[index]
+
+    def _check_cell(self, cell):
+        if not 1 <= cell <= self.n_cells:
+            raise MazeError('%s: no cell %s (cells are 1..%d)' % (self.name, cell, self.n_cells))
+
+    def _compute_wall_table(self):
+        # An edge of a cell has a wall when a wall segment passes through the edge's midpoint.
+        centers = self.cell_centers()
+        half = 0.5 * self.cell_size
+        table = np.zeros((self.n_cells, 4), dtype=bool)
+        seg = self.wall_segments
+        tol = 0.05 * self.cell_size + np.array([w.width for w in self.walls]) / 2.0
+        for d, name in enumerate(DIRECTIONS):
+            dx, dy = DIRECTION_VECTORS[name]
+            mid = centers + half * np.array([dx, dy])
+            dist = _point_segment_distance(mid, seg)
+            table[:, d] = (dist <= tol[np.newaxis, :]).any(axis=1)
+        return table
+
+
+def _point_segment_distance(points, segments):
+    """(n_points, n_segments) distances from points (n, 2) to segments (m, 4)."""
+    a = segments[np.newaxis, :, 0:2]
+    ab = segments[np.newaxis, :, 2:4] - a
+    ap = points[:, np.newaxis, :] - a
+    denom = np.maximum((ab * ab).sum(axis=2), 1e-12)
+    t = np.clip((ap * ab).sum(axis=2) / denom, 0.0, 1.0)
+    closest = a + t[..., np.newaxis] * ab
+    return np.linalg.norm(points[:, np.newaxis, :] - closest, axis=2)
+
+
+def _float_attr(element, name, label, default=None):
+    value = element.get(name)
+    if value is None:
+        if default is not None:
+            return default
+        raise MazeError('%s is missing attribute %r' % (label, name))
+    try:
+        number = float(value)
+    except ValueError:
+        raise MazeError('%s has %s=%r, which is not a number' % (label, name, value))
+    if not math.isfinite(number):
+        raise MazeError('%s has %s=%r, which is not finite' % (label, name, value))
+    return number
+
+
+def parse_fairis_xml(text, name='maze', cell_size=1.0):
+    """Build a World from the text of a FAIRIS maze XML file."""
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as err:
+        raise MazeError('%s: not valid XML (%s)' % (name, err))
+    if root.tag != 'world':
+        raise MazeError('%s: root element is <%s>, expected <world>' % (name, root.tag))
+    walls, landmarks, starts = [], [], []
+    for element in root:   # FAIRIS reads only the direct children and ignores unknown ones
+        if element.tag == 'wall':
+            label = '%s: <wall> #%d' % (name, len(walls) + 1)
+            walls.append(Wall(*(_float_attr(element, a, label) for a in ('x1', 'y1', 'x2', 'y2')),
+                              width=_float_attr(element, 'width', label, DEFAULT_WALL_WIDTH)))
+        elif element.tag == 'landmark':
+            label = '%s: <landmark> #%d' % (name, len(landmarks) + 1)
+            color = tuple(_float_attr(element, c, label) for c in ('red', 'green', 'blue'))
+            landmarks.append(Landmark(_float_attr(element, 'x', label), _float_attr(element, 'y', label),
+                                      _float_attr(element, 'height', label), color, LANDMARK_RADIUS))
+        elif element.tag == 'startPositions':
+            for pos in element.findall('pos'):
+                label = '%s: start <pos> #%d' % (name, len(starts) + 1)
+                starts.append(StartPose(*(_float_attr(pos, a, label) for a in ('x', 'y', 'theta'))))
+    return World(walls, landmarks, starts, cell_size=cell_size, name=name)
+
+
+def load_fairis_xml(path, cell_size=1.0):
+    """Load a FAIRIS maze XML file; MazeError with a one-line reason on bad input."""
+    name = os.path.basename(path)
+    try:
+        with open(path, 'rb') as f:
+            text = f.read()
+    except OSError as err:
+        raise MazeError('cannot read maze file %s: %s' % (path, err.strerror or err))
+    return parse_fairis_xml(text, name=name, cell_size=cell_size)

@@ -1,0 +1,104 @@
+"""The FAIRIS-like robot interface every maze controller is written against.
+
+Two implementations stand behind it: an in-process one over the pure simulator (fast, for batch runs
+and unit tests) and one over the simulator node's ROS topics. A Webots/FAIRIS controller ports by
+replacing `robot.step(robot.timestep)` loops and sensor calls one for one.
+"""
+import abc
+from collections import namedtuple
+
+TIMESTEP_MS = 32
+WHEEL_RADIUS = 0.043          # m
+AXLE_LENGTH = 0.265           # m, effective track as FAIRIS uses it
+MAX_MOTOR_VELOCITY = 26.0     # rad/s, FAIRIS clamps (and warns) beyond this
+LIDAR_RAYS = 800
+
+
+class RecognizedObject(namedtuple('RecognizedObject',
+                                  'position size position_on_image size_on_image colors')):
+    """One landmark seen by camera recognition, with Webots' getter names.
+
+    position: (x forward = depth to the cylinder axis, y left, z up) in m, relative to the camera;
+    size: (width, height) in m; position_on_image: (u from the left, v from the top) in pixels;
+    size_on_image: (w, h) in pixels; colors: (r, g, b) in 0..1.
+    """
+
+    def getPosition(self):
+        return list(self.position)
+
+    def getSize(self):
+        return list(self.size)
+
+    def getPositionOnImage(self):
+        return list(self.position_on_image)
+
+    def getSizeOnImage(self):
+        return list(self.size_on_image)
+
+    def getColors(self):
+        return list(self.colors)
+
+
+class FairisRobot(abc.ABC):
+    """FAIRIS-like calls; sensors read the state after the last completed `step`."""
+
+    timestep = TIMESTEP_MS
+    wheel_radius = WHEEL_RADIUS
+    axle_length = AXLE_LENGTH
+    max_motor_velocity = MAX_MOTOR_VELOCITY
+
+    @abc.abstractmethod
+    def set_left_motors_velocity(self, velocity):
+        """Both left wheels, rad/s (clamped to +-26 with a warning)."""
+
+    @abc.abstractmethod
+    def set_right_motors_velocity(self, velocity):
+        """Both right wheels, rad/s (clamped to +-26 with a warning)."""
+
+    def stop(self):
+        self.set_left_motors_velocity(0.0)
+        self.set_right_motors_velocity(0.0)
+
+    @abc.abstractmethod
+    def step(self, timestep=TIMESTEP_MS):
+        """Advance the simulation by one 32 ms step; -1 once the simulation has ended, else 0."""
+
+    @abc.abstractmethod
+    def get_lidar_range_image(self):
+        """800 ranges in FAIRIS order: index 0 backwards, 200 left, 400 forward, 600 right (m, inf = no hit)."""
+
+    @abc.abstractmethod
+    def get_compass_reading(self):
+        """Heading in whole degrees, 0 east, 90 north, counter-clockwise, in [0, 360)."""
+
+    @abc.abstractmethod
+    def get_encoder_readings(self):
+        """Cumulative wheel angles (rad): front-left, front-right, rear-left, rear-right."""
+
+    def get_front_left_motor_encoder_reading(self):
+        return self.get_encoder_readings()[0]
+
+    def get_front_right_motor_encoder_reading(self):
+        return self.get_encoder_readings()[1]
+
+    def get_rear_left_motor_encoder_reading(self):
+        return self.get_encoder_readings()[2]
+
+    def get_rear_right_motor_encoder_reading(self):
+        return self.get_encoder_readings()[3]
+
+    @abc.abstractmethod
+    def get_recognition_objects(self):
+        """[RecognizedObject] the camera recognises now."""
+
+    @abc.abstractmethod
+    def get_gps(self):
+        """(x, y, z) in m. For evaluation only: controllers must not localize or steer with it."""
+
+    @abc.abstractmethod
+    def get_time(self):
+        """Simulation time in s."""
+
+    @abc.abstractmethod
+    def get_collision_count(self):
+        """Number of wall or landmark contacts so far."""

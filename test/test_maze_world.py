@@ -1,0 +1,84 @@
+import os
+
+import pytest
+
+from lab4.maze_world import MazeError, load_fairis_xml, parse_fairis_xml
+
+SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
+              '11:1000 12:0101 13:0101 14:0101 15:0110 16:1000 17:0101 18:0101 19:0101 20:0010 '
+              '21:1001 22:0101 23:0101 24:0101 25:0011')
+
+
+@pytest.fixture
+def maze8(course_data):
+    return load_fairis_xml(os.path.join(course_data, 'fairis', 'maze8.xml'))
+
+
+@pytest.fixture
+def maze7(course_data):
+    return load_fairis_xml(os.path.join(course_data, 'fairis', 'maze7.xml'))
+
+
+def test_maze8_wall_table_equals_spec(maze8):
+    table = ' '.join('%d:%s' % (c, maze8.wall_string(c)) for c in range(1, 26))
+    assert table == SPEC_MAZE8
+
+
+def test_maze7_is_open_with_corner_landmarks(maze7):
+    assert (maze7.rows, maze7.cols) == (5, 5)
+    assert maze7.wall_string(13) == '0000' and maze7.wall_string(1) == '1100'
+    colours = {(l.x, l.y): l.color for l in maze7.landmarks}
+    assert colours == {(-2.5, 2.5): (1, 1, 0), (2.5, 2.5): (1, 0, 0),
+                       (-2.5, -2.5): (0, 1, 0), (2.5, -2.5): (0, 0, 1)}
+    assert all(l.radius == 0.25 for l in maze7.landmarks)
+    assert len(maze7.starts) == 25
+
+
+def test_cell_numbering(maze7):
+    assert maze7.cell_center(1) == (-2.0, 2.0)
+    assert maze7.cell_center(5) == (2.0, 2.0)
+    assert maze7.cell_center(21) == (-2.0, -2.0)
+    assert maze7.cell_center(25) == (2.0, -2.0)
+    assert all(maze7.cell_at(*maze7.cell_center(c)) == c for c in range(1, 26))
+    assert maze7.cell_at(3.0, 0.0) is None
+    assert maze7.neighbour(1, 'E') == 2 and maze7.neighbour(1, 'S') == 6 and maze7.neighbour(1, 'N') is None
+
+
+def test_open_neighbours_respect_walls(maze8):
+    assert maze8.open_neighbours(7) == [('E', 8)]          # 7 is 1101: only east is open
+    assert maze8.open_neighbours(11) == [('N', 6), ('E', 12), ('S', 16)]
+
+
+def test_size_comes_from_the_file():
+    text = ('<world><wall x1="0" y1="0" x2="7" y2="0"/><wall x1="0" y1="1" x2="7" y2="1"/>'
+            '<wall x1="0" y1="0" x2="0" y2="1"/><wall x1="7" y1="0" x2="7" y2="1"/></world>')
+    corridor = parse_fairis_xml(text)
+    assert (corridor.rows, corridor.cols) == (1, 7)
+    assert corridor.wall_string(1) == '1101' and corridor.wall_string(4) == '0101'
+
+
+@pytest.mark.parametrize('text, message', [
+    ('<world><wall x1="0" y1="0" x2="1"', 'not valid XML'),
+    ('<maze></maze>', 'expected <world>'),
+    ('<world><wall x1="0" y1="0" x2="1"/></world>', "missing attribute 'y2'"),
+    ('<world><wall x1="0" y1="a" x2="1" y2="0"/></world>', 'not a number'),
+    ('<world></world>', 'no walls'),
+    ('<world><wall x1="0" y1="0" x2="1.5" y2="0"/><wall x1="0" y1="1" x2="1.5" y2="1"/></world>',
+     'not a whole number'),
+])
+def test_malformed_files_give_clear_errors(text, message):
+    with pytest.raises(MazeError, match=message):
+        parse_fairis_xml(text, name='bad.xml')
+
+
+def test_missing_start_list_is_an_error_only_when_needed(maze7):
+    text = '<world><wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/></world>'
+    world = parse_fairis_xml(text, name='nostart.xml')
+    with pytest.raises(MazeError, match='no start positions'):
+        world.start(0)
+    assert maze7.start(0).x == -2.0
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(MazeError, match='cannot read maze file'):
+        load_fairis_xml(str(tmp_path / 'nope.xml'))
