@@ -1,5 +1,7 @@
 """Sum the JUnit XML files under a folder and print 'N passed, N failed, N skipped'.
 
+Each rostest <test> node counts once: its rostest-*.xml summary already fails when any of the
+node's test methods fail, so the per-method rosunit-*.xml copies are not counted again.
 Exit status 1 when anything failed or nothing ran at all."""
 import glob
 import os
@@ -10,6 +12,8 @@ import xml.etree.ElementTree as ET
 def count(folder):
     passed = failed = skipped = 0
     for path in glob.glob(os.path.join(folder, '**', '*.xml'), recursive=True):
+        if os.path.basename(path).startswith('rosunit-'):
+            continue
         root = ET.parse(path).getroot()
         suites = [root] if root.tag == 'testsuite' else root.iter('testsuite')
         for suite in suites:
