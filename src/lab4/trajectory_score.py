@@ -1,0 +1,161 @@
+"""Score a trajectory CSV against a ground-truth CSV (the synthetic bag's), and odometry alone.
+
+The truth is interpolated at the estimate's stamps (linearly; heading along the shorter way).
+Figures: median, 95th percentile (numpy's linear interpolation) and max position error (m), median
+absolute heading error (degrees), and the share of steps whose estimated cell (the CSV's 1-based
+i, j) is the true cell or one of its 8 neighbours on the grid.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+from collections import namedtuple
+
+import numpy as np
+
+from lab4.grid import Grid, GridError
+from lab4.pose2d import compose, wrap
+
+ESTIMATE_COLUMNS = ('stamp', 'i', 'j', 'k', 'x', 'y', 'theta', 'probability')
+TRUTH_COLUMNS = ('stamp', 'x', 'y', 'theta')
+
+Score = namedtuple('Score', 'steps outside median p95 max heading_median_deg cell_or_neighbour')
+
+
+class ScoreError(Exception):
+    """Input that cannot be scored; the message is one line meant for the user."""
+
+
+def read_columns(path, columns):
+    """Read a CSV whose header holds `columns` into a dict of float arrays, sorted by stamp."""
+    if not os.path.isfile(path):
+        raise ScoreError('file not found: %s' % path)
+    try:
+        with open(path, newline='') as f:
+            reader = csv.reader(f)
+            header = [h.strip() for h in next(reader, [])]
+            missing = [c for c in columns if c not in header]
+            if missing:
+                raise ScoreError('%s: header %r has no column %s (expected %s)'
+                                 % (path, ','.join(header), ', '.join(missing), ','.join(columns)))
+            index = [header.index(c) for c in columns]
+            rows = []
+            for line_no, row in enumerate(reader, start=2):
+                if not ''.join(row).strip():
+                    continue
+                try:
+                    rows.append([float(row[n]) for n in index])
+                except (ValueError, IndexError):
+                    raise ScoreError('%s line %d: expected numbers in %s, got %r'
+                                     % (path, line_no, ','.join(columns), ','.join(row)))
+    except UnicodeDecodeError:
+        raise ScoreError('%s is not a text CSV file' % path)
+    if not rows:
+        raise ScoreError('%s has no data rows' % path)
+    table = np.array(rows)
+    if not np.all(np.isfinite(table)):
+        raise ScoreError('%s holds non-finite values' % path)
+    table = table[np.argsort(table[:, 0], kind='stable')]
+    return {c: table[:, n] for n, c in enumerate(columns)}
+
+
+def pose_at(track, stamps):
+    """(x, y, theta) of `track` (dict with stamp, x, y, theta) interpolated at `stamps`."""
+    t = track['stamp']
+    theta = np.interp(stamps, t, np.unwrap(track['theta']))
+    return np.interp(stamps, t, track['x']), np.interp(stamps, t, track['y']), wrap(theta)
+
+
+Errors = namedtuple('Errors', 'inside position heading_deg near')
+
+
+def errors(estimate, truth, grid):
+    """Per-step errors of `estimate` (ESTIMATE_COLUMNS) against `truth` (TRUTH_COLUMNS) on `grid`.
+
+    Only the steps within the truth's time span (mask `inside`) are compared: position error (m),
+    absolute heading error (degrees), and whether the cell is the true one or a neighbour.
+    """
+    stamps = estimate['stamp']
+    inside = (stamps >= truth['stamp'][0]) & (stamps <= truth['stamp'][-1])
+    if not inside.any():
+        raise ScoreError('no estimate stamp (%.3f..%.3f) falls within the truth stamps (%.3f..%.3f)'
+                         % (stamps[0], stamps[-1], truth['stamp'][0], truth['stamp'][-1]))
+    x, y, theta = pose_at(truth, stamps[inside])
+    position = np.hypot(estimate['x'][inside] - x, estimate['y'][inside] - y)
+    heading = np.degrees(np.abs(wrap(estimate['theta'][inside] - theta)))
+    ti, tj, _ = grid.clipped_index(x, y, theta)
+    near = ((np.abs(estimate['i'][inside] - 1 - ti) <= 1)
+            & (np.abs(estimate['j'][inside] - 1 - tj) <= 1))
+    return Errors(inside, position, heading, near)
+
+
+def score(estimate, truth, grid):
+    """The Score (summary figures) of `estimate` against `truth`; see errors()."""
+    e = errors(estimate, truth, grid)
+    return Score(int(e.inside.sum()), int((~e.inside).sum()), float(np.median(e.position)),
+                 float(np.percentile(e.position, 95)), float(e.position.max()),
+                 float(np.median(e.heading_deg)), 100.0 * float(e.near.mean()))
+
+
+def format_score(s):
+    """The one-line report."""
+    return ('median=%.3f p95=%.3f max=%.3f heading_median_deg=%.1f cell_or_neighbour=%.1f%%'
+            % (s.median, s.p95, s.max, s.heading_median_deg, s.cell_or_neighbour))
+
+
+def odometry_estimate(bag_path, start, stamps, grid):
+    """Odometry alone as an estimate: the bag's odom poses composed with the start pose.
+
+    Interpolated at `stamps` (the estimate's), with cells from `grid` and probability 1.
+    """
+    from lab4.bag_reader import BagError, OdomEvent, read_bag
+    try:
+        odom = np.array([tuple(e) for e in read_bag(bag_path).events if isinstance(e, OdomEvent)])
+    except BagError as err:
+        raise ScoreError(str(err))
+    if len(odom) == 0:
+        raise ScoreError('%s has no odometry' % bag_path)
+    x, y, theta = compose(start, odom[:, 1:].T)
+    track = {'stamp': odom[:, 0], 'x': x, 'y': y, 'theta': theta}
+    x, y, theta = pose_at(track, stamps)
+    i, j, k = Grid.one_based(*grid.clipped_index(x, y, theta))
+    return {'stamp': stamps, 'i': i, 'j': j, 'k': k, 'x': x, 'y': y, 'theta': theta,
+            'probability': np.ones(len(stamps))}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(
+        prog='score_trajectory',
+        description='Compare a trajectory CSV (stamp,i,j,k,x,y,theta,probability) with a truth CSV '
+                    '(stamp,x,y,theta) at the estimate\'s stamps; print one line of figures.')
+    parser.add_argument('estimate', help='trajectory CSV of the filter (the node\'s output:=)')
+    parser.add_argument('truth', help='ground-truth CSV (e.g. data/synthetic_truth.csv)')
+    parser.add_argument('--cell', type=float, default=0.1, help='grid cell size, m (%(default)s)')
+    parser.add_argument('--extent', type=float, nargs=4, default=(0.0, 10.0, 0.0, 8.0),
+                        metavar=('X_MIN', 'X_MAX', 'Y_MIN', 'Y_MAX'), help='grid extent, m')
+    parser.add_argument('--odometry', metavar='BAG',
+                        help='also score odometry alone from BAG, on a second line')
+    parser.add_argument('--start', type=float, nargs=3, default=(1.65, 0.15, 90.0),
+                        metavar=('X', 'Y', 'DEG'), help='start pose for --odometry')
+    args = parser.parse_args(argv)
+    try:
+        try:
+            grid = Grid(*args.extent, cell=args.cell)
+        except GridError as err:
+            raise ScoreError(str(err))
+        estimate = read_columns(args.estimate, ESTIMATE_COLUMNS)
+        truth = read_columns(args.truth, TRUTH_COLUMNS)
+        result = score(estimate, truth, grid)
+        lines = [format_score(result)]
+        if args.odometry:
+            start = (args.start[0], args.start[1], math.radians(args.start[2]))
+            odometry = odometry_estimate(args.odometry, start, estimate['stamp'], grid)
+            lines.append('odometry alone: ' + format_score(score(odometry, truth, grid)))
+    except ScoreError as err:
+        print('error: %s' % err, file=sys.stderr)
+        return 2
+    print('\n'.join(lines))
+    print('scored %d steps%s' % (result.steps, ' (%d outside the truth\'s time span skipped)'
+                                 % result.outside if result.outside else ''), file=sys.stderr)
+    return 0
