@@ -8,6 +8,8 @@ catkin_python_setup()
 
 file(GLOB LAB4_MSGS RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
 add_message_files(FILES ${LAB4_MSGS})
+file(GLOB LAB4_SRVS RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
+add_service_files(FILES ${LAB4_SRVS})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs sensor_msgs
@@ -24,4 +26,8 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t ${LAB4_ROSTESTS})
     add_rostest(${t})
   endforeach()
+  # Task 1 from a second start (task1.test's own default is another one).
+  add_rostest(test/rostest/task1.test ARGS start_cell:=19)
+  # Task 2 from a second start (task2.test's own default is cell 13).
+  add_rostest(test/rostest/task2.test ARGS start_cell:=22)
 endif()

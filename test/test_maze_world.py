@@ -1,8 +1,11 @@
+import math
 import os
 
+import numpy as np
 import pytest
 
-from lab4.maze_world import MazeError, load_fairis_xml, parse_fairis_xml
+from lab4.maze_world import (MazeError, load_fairis_xml, load_world, package_worlds,
+                             parse_fairis_xml, resolve_start)
 
 SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
               '11:1000 12:0101 13:0101 14:0101 15:0110 16:1000 17:0101 18:0101 19:0101 20:0010 '
@@ -82,3 +85,56 @@ def test_missing_start_list_is_an_error_only_when_needed(maze7):
 def test_missing_file(tmp_path):
     with pytest.raises(MazeError, match='cannot read maze file'):
         load_fairis_xml(str(tmp_path / 'nope.xml'))
+
+
+@pytest.mark.parametrize('name, xml', [('task1', 'maze7.xml'), ('task2', 'maze8.xml')])
+def test_package_worlds_equal_the_fairis_files(course_data, name, xml):
+    ours = load_world(name)
+    theirs = load_world(os.path.join(course_data, 'fairis', xml))
+    assert ours == theirs
+    assert [ours.wall_string(c) for c in range(1, 26)] == [theirs.wall_string(c) for c in range(1, 26)]
+
+
+def test_package_worlds_differ_from_each_other():
+    assert load_world('task1') != load_world('task2')
+    assert package_worlds() == ['task1', 'task2']
+
+
+def test_unknown_world_and_bad_yaml(tmp_path):
+    with pytest.raises(MazeError, match="unknown world 'maze9'.*task1, task2"):
+        load_world('maze9')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('walls: [[0, 0, 1]]\n')
+    with pytest.raises(MazeError, match='malformed world file'):
+        load_world(str(bad))
+    bad.write_text('walls: [\n')
+    with pytest.raises(MazeError, match='not valid YAML'):
+        load_world(str(bad))
+    with pytest.raises(MazeError, match='cannot read'):
+        load_world(str(tmp_path / 'missing.xml'))
+
+
+def test_resolve_start():
+    world = load_world('task2')
+    rng = np.random.default_rng(0)
+    assert resolve_start(world, 'index:4', rng) == world.starts[4]
+    assert resolve_start(world, 'cell:7', rng) == (-1.0, 1.0, 1.57079633)
+    drawn = {resolve_start(world, 'random', np.random.default_rng(s)) for s in range(20)}
+    assert drawn <= set(world.starts) and len(drawn) > 5
+    for spec, message in (('cell:99', 'no cell 99'), ('cell:0', 'no cell 0'),
+                          ('index:25', 'out of range'), ('north', 'start must be'),
+                          ('cell:x', 'start must be')):
+        with pytest.raises(MazeError, match=message):
+            resolve_start(world, spec, rng)
+
+
+def test_start_outside_the_arena_and_empty_start_list():
+    walls = '<wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/>'
+    outside = parse_fairis_xml('<world>%s<startPositions><pos x="3" y="0.5" theta="0"/>'
+                               '</startPositions></world>' % walls, name='out.xml')
+    with pytest.raises(MazeError, match='outside the arena'):
+        resolve_start(outside, 'random', np.random.default_rng(0))
+    empty = parse_fairis_xml('<world>%s<startPositions/></world>' % walls, name='empty.xml')
+    with pytest.raises(MazeError, match='no start positions'):
+        resolve_start(empty, 'random', np.random.default_rng(0))
+    assert resolve_start(empty, 'cell:1', np.random.default_rng(0)) == (0.5, 0.5, math.pi / 2)

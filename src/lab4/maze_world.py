@@ -1,6 +1,8 @@
 """The FAIRIS maze world: walls, landmarks and start poses, and the cell grid derived from them.
 
-A world comes from a FAIRIS maze XML file (`load_fairis_xml`) or is built directly (`World(...)`).
+A world comes from a FAIRIS maze XML file (`load_fairis_xml`), from one of the package's own world
+files under data/worlds/ (`load_world('task1')`, YAML, see data/worlds/README.md), or is built
+directly (`World(...)`).
 Cells are square (1 m in the course mazes), numbered 1..rows*cols row-major from the north-west
 corner; the arena is the bounding box of the walls. Nothing here assumes 5x5.
 """
@@ -10,7 +12,10 @@ import xml.etree.ElementTree as ET
 from collections import namedtuple
 
 import numpy as np
+import yaml
 
+WORLDS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                           '..', '..', 'data', 'worlds'))
 DEFAULT_WALL_WIDTH = 0.012
 LANDMARK_RADIUS = 0.25
 
@@ -197,3 +202,83 @@ def load_fairis_xml(path, cell_size=1.0):
     except OSError as err:
         raise MazeError('cannot read maze file %s: %s' % (path, err.strerror or err))
     return parse_fairis_xml(text, name=name, cell_size=cell_size)
+
+
+def package_worlds():
+    """Names of the worlds the package ships in data/worlds/."""
+    if not os.path.isdir(WORLDS_DIR):
+        return []
+    return sorted(f[:-5] for f in os.listdir(WORLDS_DIR) if f.endswith('.yaml'))
+
+
+def parse_world_yaml(text, name='world'):
+    """Build a World from the text of a package world file (YAML; data/worlds/README.md)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise MazeError('%s: not valid YAML (%s)' % (name, str(err).splitlines()[0]))
+    if not isinstance(doc, dict):
+        raise MazeError('%s: expected a mapping with walls, landmarks and starts' % name)
+    try:
+        cell_size = float(doc.get('cell_size', 1.0))
+        walls = [Wall(*(float(v) for v in w[:4]),
+                      width=float(w[4]) if len(w) > 4 else DEFAULT_WALL_WIDTH)
+                 for w in doc.get('walls') or []]
+        landmarks = [Landmark(float(l[0]), float(l[1]), float(l[2]), tuple(float(c) for c in l[3]),
+                              LANDMARK_RADIUS) for l in doc.get('landmarks') or []]
+        starts = doc.get('starts') or []
+        if isinstance(starts, dict):
+            # {each_cell: theta}: one start at every cell centre, in cell order, all facing theta
+            probe = World(walls, cell_size=cell_size, name=name)
+            theta = float(starts['each_cell'])
+            starts = [(x, y, theta) for x, y in probe.cell_centers()]
+        starts = [StartPose(*(float(v) for v in p[:3])) for p in starts]
+    except (TypeError, ValueError, IndexError, KeyError) as err:
+        raise MazeError('%s: malformed world file (%s: %s)' % (name, type(err).__name__, err))
+    return World(walls, landmarks, starts, cell_size=cell_size, name=name)
+
+
+def load_world(name_or_path):
+    """A package world by name ('task1', 'task2') or a world file by path (FAIRIS .xml or .yaml)."""
+    if os.path.isfile(name_or_path) or name_or_path.endswith(('.xml', '.yaml', '.yml')) \
+            or os.sep in name_or_path:
+        if name_or_path.endswith('.xml'):
+            return load_fairis_xml(name_or_path)
+        path = name_or_path
+    else:
+        path = os.path.join(WORLDS_DIR, name_or_path + '.yaml')
+        if not os.path.isfile(path):
+            raise MazeError('unknown world %r (package worlds: %s; or give a FAIRIS .xml path)'
+                            % (name_or_path, ', '.join(package_worlds()) or 'none'))
+    try:
+        with open(path, 'r') as f:
+            text = f.read()
+    except OSError as err:
+        raise MazeError('cannot read world file %s: %s' % (path, err.strerror or err))
+    name = os.path.basename(path)
+    return parse_world_yaml(text, name=name[:-5] if path.startswith(WORLDS_DIR) else name)
+
+
+def resolve_start(world, spec, rng):
+    """The start pose named by `spec`: 'random' (one of the file's starts, drawn with numpy
+    Generator `rng`), 'index:N' (0-based into the start list) or 'cell:N' (the listed start in
+    cell N, else that cell's centre facing north)."""
+    spec = str(spec).strip()
+    kind, _, number = spec.partition(':')
+    if kind == 'random' and not number:
+        if not world.starts:
+            world.start(0)      # raises the "no start positions" error
+        pose = world.starts[int(rng.integers(len(world.starts)))]
+    elif kind in ('index', 'cell') and number.strip().lstrip('-').isdigit():
+        n = int(number)
+        if kind == 'index':
+            pose = world.start(n)
+        else:
+            center = world.cell_center(n)
+            listed = [p for p in world.starts if world.cell_at(p.x, p.y) == n]
+            pose = listed[0] if listed else StartPose(center[0], center[1], math.pi / 2)
+    else:
+        raise MazeError('start must be random, cell:N or index:N, not %r' % spec)
+    if world.cell_at(pose.x, pose.y) is None:
+        raise MazeError('%s: start (%g, %g) is outside the arena' % (world.name, pose.x, pose.y))
+    return pose

@@ -7,11 +7,19 @@ replacing `robot.step(robot.timestep)` loops and sensor calls one for one.
 import abc
 from collections import namedtuple
 
+import numpy as np
+
 TIMESTEP_MS = 32
 WHEEL_RADIUS = 0.043          # m
 AXLE_LENGTH = 0.265           # m, effective track as FAIRIS uses it
 MAX_MOTOR_VELOCITY = 26.0     # rad/s, FAIRIS clamps (and warns) beyond this
 LIDAR_RAYS = 800
+
+
+def lidar_ray_angles(n_rays=LIDAR_RAYS):
+    """Angle (rad, counter-clockwise from forward) of every ray of the FAIRIS range image: ray i
+    points 3.14 - i * 6.28 / (n - 1), so index 0 is backwards, 200 left, 400 forward, 600 right."""
+    return 3.14 - np.arange(n_rays) * 6.28 / (n_rays - 1)
 
 
 class RecognizedObject(namedtuple('RecognizedObject',

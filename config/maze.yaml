@@ -1,0 +1,24 @@
+# Parameters of launch/maze.launch (the FAIRIS maze simulator and the task controllers).
+# The launch arguments world, start, task, seed and rate override the matching maze_sim values.
+maze_sim:
+  noise: default          # sensor noise profile: default (noise-free, as FAIRIS) or noisy
+  max_time: 0.0           # s of simulated time after which the simulation ends (0 = never)
+  frame_id: world         # fixed frame of markers, GPS and tf
+  robot_frame: base_link  # frame of the lidar scan and the robot
+  display_rate: 10.0      # rviz marker updates per wall second
+task1_controller:
+  sigma: 1.0              # m, sigma of the landmark distance model N(s; mu, sigma) (the lab's 1)
+  distance_source: camera # camera (depth to the axis + lens offset) or lidar (range + radius)
+  max_entries_factor: 3   # give up after this many entries per cell of the grid
+  log_csv: ''             # run log CSV; empty: $ROS_HOME/lab4/task1_log.csv
+  plot_png: ''            # estimated vs GPS plot; empty: $ROS_HOME/lab4/task1_log.png
+task2_controller:
+  min_cells: 15           # explore until this many distinct cells (or every reachable one) are visited
+  p_move: 0.9             # motion model: probability a one-cell move happens (else the robot stayed)
+  p_wall_given_wall: 0.8  # sensor model P(z=wall | wall) (the lab's 0.8; P(z=no wall | wall) = 0.2)
+  p_open_given_open: 0.6  # sensor model P(z=no wall | no wall) (the lab's 0.6; P(z=wall | no wall) = 0.4)
+  ray_half_width_deg: 4.0 # lidar rays within this of N/E/S/W are combined (median) per direction
+  landmark_sigma: 1.0     # m, landmark distance model when the world has landmarks (Task 1's)
+  log_csv: ''             # run log CSV; empty: $ROS_HOME/lab4/task2_log.csv
+  plot_png: ''            # filter estimate vs GPS cell and belief over time; empty: $ROS_HOME/lab4/task2_log.png
+  positions_png: ''       # estimated vs GPS positions; empty: $ROS_HOME/lab4/task2_positions.png

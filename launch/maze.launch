@@ -1,0 +1,44 @@
+<launch>
+  <!-- The FAIRIS maze simulator, optionally with a Task 1 or Task 2 controller and rviz.
+       Parameters: config/maze.yaml; README section "Maze simulator". -->
+  <arg name="world" default="" doc="package world (task1, task2) or FAIRIS .xml path; empty: task2 for task:=2, else task1"/>
+  <arg name="start" default="random" doc="random | cell:N | index:N (0-based into the world's start list)"/>
+  <arg name="task" default="none" doc="none | 1 | 2"/>
+  <arg name="seed" default="0" doc="seeds the random start and all sensor noise"/>
+  <arg name="rate" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+  <arg name="rviz" default="auto" doc="auto (only when DISPLAY is set) | true | false"/>
+  <arg name="world_used" value="$(eval arg('world') or ('task2' if str(arg('task')) == '2' else 'task1'))"/>
+
+  <!-- Debian's ROS runs on /usr/bin/python3; scripts use #!/usr/bin/env python3. -->
+  <env name="PATH" value="/usr/bin:$(env PATH)"/>
+  <param name="/use_sim_time" value="true"/>
+  <rosparam command="load" file="$(find lab4)/config/maze.yaml"/>
+
+  <!-- On bad input (unknown world, bad start, ...) the simulator's "error: ..." line ends the launch. -->
+  <node pkg="lab4" type="maze_simulator" name="maze_sim" output="screen" required="true"
+        launch-prefix="$(find lab4)/scripts/repeat_last_line --on-failure-only">
+    <param name="world" value="$(arg world_used)"/>
+    <param name="start" type="str" value="$(arg start)"/>
+    <param name="task" type="str" value="$(arg task)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="rate" value="$(arg rate)"/>
+    <param name="rviz" type="str" value="$(arg rviz)"/>
+    <!-- With a controller the clock starts with its first step call (lockstep). -->
+    <param name="wait_for_controller" value="$(eval str(arg('task')) != 'none')"/>
+  </node>
+
+  <!-- The launch ends with the controller. roslaunch prints its own shutdown lines last, so the
+       controller runs under repeat_last_line, which prints the controller's closing line
+       ("task ... finished") again once roslaunch has exited. -->
+  <node if="$(eval str(arg('task')) == '1')" pkg="lab4" type="task1_controller" name="task1_controller"
+        output="screen" required="true" launch-prefix="$(find lab4)/scripts/repeat_last_line">
+    <param name="world" value="$(arg world_used)"/>
+  </node>
+  <node if="$(eval str(arg('task')) == '2')" pkg="lab4" type="task2_controller" name="task2_controller"
+        output="screen" required="true" launch-prefix="$(find lab4)/scripts/repeat_last_line">
+    <param name="world" value="$(arg world_used)"/>
+  </node>
+
+  <node if="$(eval arg('rviz') == 'true' or (arg('rviz') == 'auto' and optenv('DISPLAY', '') != ''))"
+        pkg="rviz" type="rviz" name="rviz" args="-d $(find lab4)/config/maze.rviz"/>
+</launch>

@@ -1,0 +1,116 @@
+"""rviz markers of the maze simulator: the world (latched), the robot with its GPS trail, and the
+per-cell overlay that controllers fill by publishing lab4/CellProbabilities on `cell_probabilities`.
+
+Dynamic markers are only built when rviz (or anyone) subscribes.
+"""
+import math
+
+import rospy
+from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
+from std_msgs.msg import ColorRGBA, Header
+from visualization_msgs.msg import Marker, MarkerArray
+
+from lab4.collision import ROBOT_RADIUS
+
+WALL_HEIGHT = 0.5
+TRAIL_SPACING = 0.02      # m between GPS trail points
+OVERLAY_HEIGHT = 0.005
+
+
+def _yaw(theta):
+    return Quaternion(0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2))
+
+
+def probability_colour(q):
+    """Blue (0) through green to yellow (1) for a probability relative to the maximum."""
+    return ColorRGBA(min(1.0, 2 * q), min(1.0, 0.3 + q), max(0.0, 1.0 - 2 * q), 0.55)
+
+
+class MazeMarkers(object):
+
+    def __init__(self, world, frame):
+        self.world = world
+        self.frame = frame
+        self.trail = []
+        self.cells = None
+        self.pub_world = rospy.Publisher('maze_world', MarkerArray, queue_size=1, latch=True)
+        self.pub_robot = rospy.Publisher('maze_robot', MarkerArray, queue_size=1)
+        self.pub_cells = rospy.Publisher('maze_cells', MarkerArray, queue_size=1, latch=True)
+
+    def _marker(self, ns, mid, kind, stamp=None, **fields):
+        m = Marker(header=Header(frame_id=self.frame, stamp=stamp or rospy.Time()), ns=ns, id=mid,
+                   type=kind, action=Marker.ADD, **fields)
+        if m.pose.orientation.w == 0 and m.pose.orientation.z == 0:
+            m.pose.orientation.w = 1.0
+        return m
+
+    def publish_static(self):
+        markers = []
+        for i, w in enumerate(self.world.walls):
+            length = math.hypot(w.x2 - w.x1, w.y2 - w.y1) + w.width
+            pose = Pose(Point((w.x1 + w.x2) / 2, (w.y1 + w.y2) / 2, WALL_HEIGHT / 2),
+                        _yaw(math.atan2(w.y2 - w.y1, w.x2 - w.x1)))
+            markers.append(self._marker('walls', i, Marker.CUBE, pose=pose,
+                                        scale=Vector3(length, max(w.width, 0.02), WALL_HEIGHT),
+                                        color=ColorRGBA(0.55, 0.55, 0.6, 1.0)))
+        for i, l in enumerate(self.world.landmarks):
+            markers.append(self._marker('landmarks', i, Marker.CYLINDER,
+                                        pose=Pose(Point(l.x, l.y, l.height / 2), _yaw(0.0)),
+                                        scale=Vector3(2 * l.radius, 2 * l.radius, l.height),
+                                        color=ColorRGBA(l.color[0], l.color[1], l.color[2], 1.0)))
+        for c in range(1, self.world.n_cells + 1):
+            x, y = self.world.cell_center(c)
+            markers.append(self._marker('cell_numbers', c, Marker.TEXT_VIEW_FACING,
+                                        pose=Pose(Point(x - 0.35, y + 0.35, 0.05), _yaw(0.0)),
+                                        scale=Vector3(0, 0, 0.15), color=ColorRGBA(0.8, 0.8, 0.8, 1.0),
+                                        text=str(c)))
+        self.pub_world.publish(MarkerArray(markers))
+
+    def add_trail_point(self, gps):
+        if not self.trail or math.hypot(gps[0] - self.trail[-1].x, gps[1] - self.trail[-1].y) >= TRAIL_SPACING:
+            self.trail.append(Point(gps[0], gps[1], 0.01))
+
+    def set_cell_probabilities(self, msg):
+        self.cells = msg
+        self.publish_cells()
+
+    def publish_dynamic(self, pose, stamp):
+        if self.pub_robot.get_num_connections() == 0:
+            return
+        body = self._marker('robot', 0, Marker.CYLINDER, stamp, pose=Pose(Point(pose.x, pose.y, 0.05), _yaw(0.0)),
+                            scale=Vector3(2 * ROBOT_RADIUS, 2 * ROBOT_RADIUS, 0.1),
+                            color=ColorRGBA(0.2, 0.2, 0.25, 0.9))
+        heading = self._marker('robot', 1, Marker.ARROW, stamp,
+                               pose=Pose(Point(pose.x, pose.y, 0.12), _yaw(pose.theta)),
+                               scale=Vector3(0.3, 0.05, 0.05), color=ColorRGBA(1.0, 0.4, 0.0, 1.0))
+        markers = [body, heading]
+        if len(self.trail) > 1:
+            markers.append(self._marker('gps_trail', 0, Marker.LINE_STRIP, stamp, scale=Vector3(0.02, 0, 0),
+                                        color=ColorRGBA(0.1, 0.8, 1.0, 1.0), points=self.trail))
+        self.pub_robot.publish(MarkerArray(markers))
+
+    def publish_cells(self):
+        msg = self.cells
+        if msg is None or not msg.probabilities:
+            return
+        top = max(max(msg.probabilities), 1e-300)
+        size = self.world.cell_size
+        tiles = self._marker('cell_overlay', 0, Marker.CUBE_LIST, scale=Vector3(0.9 * size, 0.9 * size, OVERLAY_HEIGHT))
+        texts = []
+        best = set(msg.best_cells)
+        for c, p in enumerate(msg.probabilities, start=1):
+            if c > self.world.n_cells:
+                break
+            x, y = self.world.cell_center(c)
+            tiles.points.append(Point(x, y, OVERLAY_HEIGHT / 2))
+            tiles.colors.append(probability_colour(p / top))
+            texts.append(self._marker('cell_values', c, Marker.TEXT_VIEW_FACING,
+                                      pose=Pose(Point(x, y - 0.3, 0.1), _yaw(0.0)), scale=Vector3(0, 0, 0.14),
+                                      color=ColorRGBA(1.0, 1.0, 0.3, 1.0) if c in best else ColorRGBA(1, 1, 1, 0.9),
+                                      text='%.3f' % p))
+        label = self._marker('cell_values', 0, Marker.TEXT_VIEW_FACING,
+                             pose=Pose(Point(0.5 * (self.world.x_min + self.world.x_max), self.world.y_max + 0.35, 0.1),
+                                       _yaw(0.0)),
+                             scale=Vector3(0, 0, 0.2), color=ColorRGBA(1, 1, 1, 1),
+                             text='%s  best: %s' % (msg.label, ' '.join(str(c) for c in msg.best_cells)))
+        self.pub_cells.publish(MarkerArray([tiles, label] + texts))

@@ -1,0 +1,90 @@
+"""Ray casting against the arena: walls as solid boxes seen from above, landmarks as circles.
+
+A FAIRIS wall is a box of the wall's width around its segment. Seen from above it is a rectangle
+whose long sides lie width/2 either side of the segment and which reaches width/2 past each end, so
+walls meeting at a corner close it without a gap. With the default width 0.012 m a wall face is
+0.494 m from a 1 m cell's centre. The same rectangles serve the lidar, the camera's line of sight
+and (in `collision`) the robot footprint.
+"""
+import numpy as np
+
+
+def wall_frames(walls):
+    """(n, 6) per wall: start point (x, y), unit direction (ux, uy), length, half width."""
+    seg = np.array([w[:4] for w in walls], dtype=float).reshape(-1, 4)
+    half = np.array([w[4] for w in walls], dtype=float) / 2.0
+    delta = seg[:, 2:4] - seg[:, 0:2]
+    length = np.linalg.norm(delta, axis=1)
+    unit = delta / np.maximum(length, 1e-12)[:, np.newaxis]
+    return np.column_stack((seg[:, 0:2], unit, length, half))
+
+
+def wall_edges(walls):
+    """(4n, 4) segments x1, y1, x2, y2: the four sides of every wall's rectangle."""
+    frames = wall_frames(walls)
+    start, unit, length, half = frames[:, 0:2], frames[:, 2:4], frames[:, 4], frames[:, 5]
+    normal = np.column_stack((-unit[:, 1], unit[:, 0]))
+    back = start - half[:, np.newaxis] * unit
+    front = start + (length + half)[:, np.newaxis] * unit
+    off = half[:, np.newaxis] * normal
+    corners = [back - off, front - off, front + off, back + off]
+    sides = [np.hstack((corners[k], corners[(k + 1) % 4])) for k in range(4)]
+    return np.vstack(sides)
+
+
+def landmark_circles(landmarks):
+    """(n, 3) x, y, radius of every landmark."""
+    return np.array([(l.x, l.y, l.radius) for l in landmarks], dtype=float).reshape(-1, 3)
+
+
+def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
+    """Distance from (x, y) along each world angle (rad, CCW from +x) to the first wall side or
+    circle it hits; inf where nothing is hit within max_range. Vectorised over rays x obstacles."""
+    angles = np.asarray(angles, dtype=float)
+    dx, dy = np.cos(angles)[:, np.newaxis], np.sin(angles)[:, np.newaxis]
+    best = np.full(angles.shape, np.inf)
+    if len(edges):
+        ax, ay = edges[:, 0] - x, edges[:, 1] - y
+        ex, ey = edges[:, 2] - edges[:, 0], edges[:, 3] - edges[:, 1]
+        # A ray from outside a rectangle first meets a side that faces the origin: keep only the
+        # sides with the origin strictly on their outer side (the corners run counter-clockwise).
+        facing = ax * ey - ay * ex < 0.0
+        if not facing.all() and _inside_none(x, y, edges):
+            ax, ay, ex, ey = ax[facing], ay[facing], ex[facing], ey[facing]
+        num_t = ax * ey - ay * ex                        # cross(a, e), one per side
+        denom = dx * ey - dy * ex                        # cross(d, e)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            t = num_t / denom                            # along the ray
+            s = (ax * dy - ay * dx) / denom              # along the side
+        t[~((t >= 0.0) & (s >= 0.0) & (s <= 1.0))] = np.inf
+        best = np.minimum(best, t.min(axis=1))
+    if len(circles):
+        cx, cy, r = circles[:, 0] - x, circles[:, 1] - y, circles[:, 2]
+        along = dx * cx + dy * cy
+        disc = along * along - (cx * cx + cy * cy - r * r)
+        ray, circle = np.nonzero(disc >= 0.0)            # few: a circle spans a few rays
+        inside = cx * cx + cy * cy < r * r                # from inside a circle: its far side
+        t = along[ray, circle] + np.where(inside[circle], 1.0, -1.0) * np.sqrt(disc[ray, circle])
+        ahead = t >= 0.0
+        np.minimum.at(best, ray[ahead], t[ahead])
+    best[best > max_range] = np.inf
+    return best
+
+
+def _inside_none(x, y, edges):
+    """True when (x, y) is inside no rectangle (edges come four per rectangle, side k of every
+    rectangle in block k)."""
+    n = len(edges) // 4
+    ax, ay = edges[:, 0] - x, edges[:, 1] - y
+    ex, ey = edges[:, 2] - edges[:, 0], edges[:, 3] - edges[:, 1]
+    inner = (ax * ey - ay * ex >= 0.0).reshape(4, n)
+    return not inner.all(axis=0).any()
+
+
+def line_of_sight(x0, y0, x1, y1, edges):
+    """True when the straight line from (x0, y0) to (x1, y1) crosses no wall side."""
+    length = np.hypot(x1 - x0, y1 - y0)
+    if length == 0.0:
+        return True
+    dist = cast_rays(x0, y0, [np.arctan2(y1 - y0, x1 - x0)], edges, np.empty((0, 3)))
+    return bool(dist[0] >= length)

@@ -1,0 +1,97 @@
+"""The FAIRIS robot interface over an in-process MazeSimulation: no ROS, as fast as Python runs.
+
+    robot = SimRobot.from_world('task1', start='random', seed=3)
+    while robot.step(robot.timestep) != -1:
+        ...
+
+Also offers Webots-style device access for ported controllers (`robot.rgb_camera.
+getRecognitionObjects()`, `robot.lidar.getRangeImage()`) and FAIRIS's start and teleport helpers.
+"""
+import logging
+
+import numpy as np
+
+from lab4.maze_sim import MazeSimulation
+from lab4.maze_world import load_world, resolve_start
+from lab4.robot_interface import TIMESTEP_MS, FairisRobot
+
+log = logging.getLogger(__name__)
+
+
+class _Device(object):
+    """A Webots device handle whose getters forward to the robot."""
+
+    def __init__(self, **getters):
+        self.__dict__.update(getters)
+
+
+class SimRobot(FairisRobot):
+
+    def __init__(self, simulation):
+        self.sim = simulation
+        self.rgb_camera = _Device(getRecognitionObjects=self.get_recognition_objects,
+                                  getRecognitionNumberOfObjects=lambda: len(self.get_recognition_objects()))
+        self.lidar = _Device(getRangeImage=lambda: list(self.get_lidar_range_image()))
+        self.compass = _Device(getValues=self._compass_vector)
+
+    @classmethod
+    def from_world(cls, world='task1', start='random', seed=0, noise='default', max_time=None):
+        """A robot in `world` (a World, a package world name or a FAIRIS .xml path) at `start`
+        ('random' drawn from `seed`, 'cell:N' or 'index:N')."""
+        if not hasattr(world, 'walls'):
+            world = load_world(world)
+        pose = resolve_start(world, start, np.random.default_rng(seed))
+        return cls(MazeSimulation(world, pose, seed=seed, noise=noise, max_time=max_time))
+
+    def set_left_motors_velocity(self, velocity):
+        self._warn_clamped(self.sim.set_wheel_velocities(left=velocity), velocity)
+
+    def set_right_motors_velocity(self, velocity):
+        self._warn_clamped(self.sim.set_wheel_velocities(right=velocity), velocity)
+
+    def _warn_clamped(self, clamped, velocity):
+        if clamped:
+            log.warning('%s motor velocity %.3f rad/s clamped to +-%g', clamped[0], velocity,
+                        self.max_motor_velocity)
+
+    def step(self, timestep=TIMESTEP_MS):
+        """Advance `timestep` ms (whole 32 ms steps, at least one); -1 once the simulation ended."""
+        for _ in range(max(1, int(round(timestep / float(TIMESTEP_MS))))):
+            if not self.sim.step():
+                return -1
+        return 0
+
+    def get_lidar_range_image(self):
+        return self.sim.lidar().copy()
+
+    def get_compass_reading(self):
+        return self.sim.compass()
+
+    def _compass_vector(self):
+        # Webots' compass points north in the robot frame; FAIRIS turns it into the heading.
+        heading = np.radians(self.sim.compass())
+        return [np.sin(heading), np.cos(heading), 0.0]
+
+    def get_encoder_readings(self):
+        return list(self.sim.encoders)
+
+    def get_recognition_objects(self):
+        return list(self.sim.recognitions())
+
+    def get_gps(self):
+        return self.sim.gps()
+
+    def get_time(self):
+        return self.sim.time
+
+    def get_collision_count(self):
+        return self.sim.collisions
+
+    def teleport_robot(self, x, y, theta):
+        self.sim.teleport(x, y, theta)
+
+    def move_to_start(self, index):
+        self.sim.teleport(*self.sim.world.start(index))
+
+    def move_to_random_start(self):
+        self.sim.teleport(*resolve_start(self.sim.world, 'random', np.random.default_rng(self.sim.seed)))

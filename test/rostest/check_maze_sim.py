@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""rostest: driving through RosRobot moves the simulated robot as commanded, seen by encoders,
+compass and GPS; an in-process SimRobot given the same commands reads exactly the same; and the
+published LaserScan is the FAIRIS range image in reverse."""
+import math
+import threading
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from sensor_msgs.msg import LaserScan
+
+from lab4.nodes.ros_robot import RosRobot
+from lab4.robot_interface import AXLE_LENGTH, WHEEL_RADIUS
+from lab4.sim_robot import SimRobot
+
+TWIN = SimRobot.from_world('task2', start='cell:13')     # what maze_sim.test launches
+
+
+def drive(robot, left, right, steps):
+    for r in (robot, TWIN):
+        r.set_left_motors_velocity(left)
+        r.set_right_motors_velocity(right)
+        for _ in range(steps):
+            assert r.step(r.timestep) == 0
+        r.stop()
+
+
+class TestMazeSim(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.robot = RosRobot(timeout=30.0)
+
+    def test_1_start_state(self):
+        robot = self.robot
+        self.assertEqual(robot.get_compass_reading(), 90)              # cell 13 start faces north
+        x, y, _ = robot.get_gps()
+        self.assertAlmostEqual(x, 0.0, places=6)
+        self.assertAlmostEqual(y, 0.02, places=6)                      # 2 cm ahead of the centre
+        ranges = robot.get_lidar_range_image()
+        self.assertEqual(len(ranges), 800)
+        self.assertAlmostEqual(ranges[400], 0.49, places=6)            # wall y=0.5 ahead
+        self.assertAlmostEqual(ranges[200], 2.49, places=6)            # open row to the west
+
+    def test_2_straight(self):
+        robot = self.robot
+        enc0, (x0, y0, _), t0 = robot.get_encoder_readings(), robot.get_gps(), robot.get_time()
+        drive(robot, -10.0, -10.0, 20)                                  # back south 0.275 m
+        enc1, (x1, y1, _) = robot.get_encoder_readings(), robot.get_gps()
+        np.testing.assert_allclose(np.subtract(enc1, enc0), [-6.4] * 4, atol=1e-9)
+        self.assertAlmostEqual(y1 - y0, -6.4 * WHEEL_RADIUS, places=6)
+        self.assertAlmostEqual(x1 - x0, 0.0, places=6)
+        self.assertEqual(robot.get_compass_reading(), 90)
+        self.assertAlmostEqual(robot.get_time() - t0, 20 * 0.032, places=9)
+        self.assertEqual(robot.get_collision_count(), 0)
+
+    def test_3_spin(self):
+        robot = self.robot
+        wheel = 0.25 * math.pi * AXLE_LENGTH / WHEEL_RADIUS            # per side, for 90 degrees
+        steps = 40
+        x0, y0, _ = robot.get_gps()
+        drive(robot, wheel / (steps * 0.032), -wheel / (steps * 0.032), steps)   # clockwise
+        self.assertEqual(robot.get_compass_reading(), 0)               # north -> east
+        x1, y1, _ = robot.get_gps()
+        # The GPS swings on its 2 cm arm from ahead-north to ahead-east around a fixed centre.
+        self.assertAlmostEqual(x1 - x0, 0.02, places=6)
+        self.assertAlmostEqual(y1 - y0, -0.02, places=6)
+
+    def test_4_in_process_twin_reads_the_same(self):
+        robot = self.robot
+        self.assertEqual(robot.get_gps(), TWIN.get_gps())
+        self.assertEqual(robot.get_compass_reading(), TWIN.get_compass_reading())
+        self.assertEqual(robot.get_encoder_readings(), TWIN.get_encoder_readings())
+        np.testing.assert_array_equal(robot.get_lidar_range_image(), TWIN.get_lidar_range_image())
+
+    def test_5_scan_is_the_range_image_reversed(self):
+        scans = []
+        got = threading.Event()
+        sub = rospy.Subscriber('scan', LaserScan, lambda m: (scans.append(m), got.set()))
+        deadline = 10.0
+        while not got.is_set() and deadline > 0:
+            self.robot.step(self.robot.timestep)                       # publishes one scan per step
+            got.wait(0.1)
+            deadline -= 0.1
+        sub.unregister()
+        self.assertTrue(scans)
+        scan = scans[-1]                                               # the robot stands still
+        self.assertEqual(len(scan.ranges), 800)
+        self.assertAlmostEqual(scan.angle_min, -3.14, places=6)
+        self.assertAlmostEqual(scan.angle_increment, 6.28 / 799, places=9)
+        np.testing.assert_allclose(scan.ranges, self.robot.get_lidar_range_image()[::-1])
+
+
+if __name__ == '__main__':
+    rospy.init_node('check_maze_sim')
+    rostest.rosrun('lab4', 'maze_sim_motion', TestMazeSim)

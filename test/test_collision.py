@@ -1,0 +1,56 @@
+import math
+
+import pytest
+
+from lab4.collision import ROBOT_RADIUS, Collider, clearance
+from lab4.maze_world import load_world
+
+
+@pytest.fixture
+def task1():
+    return load_world('task1')
+
+
+def test_clearance_to_walls_and_cylinders(task1):
+    c = Collider(task1)
+    assert clearance(0.0, 0.0, c.frames, c.circles) == pytest.approx(2.5 - 0.006)
+    # Near the NE landmark: its surface is closer than either wall.
+    x = y = 2.0
+    assert clearance(x, y, c.frames, c.circles) == pytest.approx(math.hypot(0.5, 0.5) - 0.25)
+
+
+def test_robot_stops_at_the_wall_and_the_contact_is_counted_once(task1):
+    c = Collider(task1)
+    x, y = 0.0, 2.2
+    for _ in range(20):                      # push north into the wall y=2.5, 3 cm per step
+        x, y, blocked = c.move(x, y, x, y + 0.03)
+    assert blocked
+    assert y <= 2.5 - 0.006 - ROBOT_RADIUS + 1e-12          # never inside the wall
+    assert y == pytest.approx(2.5 - 0.006 - ROBOT_RADIUS, abs=1e-4)   # stopped at contact
+    assert c.count == 1
+    x, y, blocked = c.move(x, y, x, y - 0.03)                # back off: free again
+    assert not blocked
+    for _ in range(3):
+        x, y, _ = c.move(x, y, x, y + 0.05)                  # and hit again: a second contact
+    assert c.count == 2
+
+
+def test_a_fast_step_cannot_tunnel_through_a_wall():
+    world = load_world('task2')
+    c = Collider(world)
+    x, y, blocked = c.move(0.0, 0.0, 0.0, 1.0)               # one huge step across y=0.5
+    assert blocked and y < 0.5 - 0.006 - ROBOT_RADIUS + 1e-9 and c.count == 1
+
+
+def test_cylinder_blocks(task1):
+    c = Collider(task1)
+    x, y, blocked = c.move(1.8, 1.8, 2.3, 2.3)
+    assert blocked and c.count == 1
+    assert math.hypot(2.5 - x, 2.5 - y) >= 0.25 + ROBOT_RADIUS - 1e-9
+
+
+def test_overlapping_robot_may_only_back_out(task1):
+    c = Collider(task1)
+    y0 = 2.45
+    assert c.move(0.0, y0, 0.0, y0 + 0.01)[1] == y0          # deeper: refused
+    assert c.move(0.0, y0, 0.0, y0 - 0.01)[1] == y0 - 0.01   # out: allowed

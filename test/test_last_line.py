@@ -1,0 +1,42 @@
+import subprocess
+import sys
+
+from lab4.last_line import closing_line, run
+
+
+def test_closing_line():
+    assert closing_line(0, 'task 1 finished: yes') == 'task 1 finished: yes'
+    assert closing_line(1, 'Traceback').startswith('task not finished: controller exited with status 1')
+    assert 'last line: none' in closing_line(0, '')
+    assert closing_line(2, 'starting', 'error: unknown world') == 'error: unknown world'
+
+
+def test_output_is_forwarded_and_the_last_line_repeated_after_the_launcher(capfd):
+    launcher = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(0.5)'])
+    status, waiter = run([sys.executable, '-c', 'print("a"); print("task finished: yes"); print()'],
+                         launcher.pid)
+    assert status == 0
+    assert launcher.poll() is None               # the waiter is still waiting for the launcher
+    launcher.wait()
+    waiter.wait(timeout=10)
+    assert capfd.readouterr().out.splitlines() == ['a', 'task finished: yes', '', 'task finished: yes']
+
+
+def test_failing_command_says_so(capfd):
+    status, waiter = run([sys.executable, '-c', 'import sys; print("half way"); sys.exit(3)'], 999999999)
+    waiter.wait(timeout=10)
+    assert status == 3
+    assert capfd.readouterr().out.splitlines()[-1] == \
+        'task not finished: controller exited with status 3 (last line: half way)'
+
+
+def test_on_failure_only(capfd):
+    status, waiter = run([sys.executable, '-c', 'print("fine")'], 999999999, on_failure_only=True)
+    assert status == 0 and waiter is None
+    status, waiter = run([sys.executable, '-c', 'import sys; print("x"); sys.exit("error: no cell 99")'],
+                         999999999, on_failure_only=True)
+    waiter.wait(timeout=10)
+    out, err = capfd.readouterr()
+    assert status == 1
+    assert err.splitlines() == ['error: no cell 99']              # forwarded as it came
+    assert out.splitlines() == ['fine', 'x', 'error: no cell 99']  # nothing after 'fine'; the error repeated last
