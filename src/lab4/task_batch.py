@@ -1,0 +1,151 @@
+"""Run a maze task from many starts in one process on the in-process simulator (no roslaunch).
+
+    rosrun lab4 task_batch --task 1 --world NAME|PATH [--starts all|N,M,..] [--noise default|noisy]
+                           [--seed S] [--csv OUT]
+
+Starts are numbered 1.. in the world's start list (the course mazes list one per cell, in cell
+order, so start N is in cell N). Run k uses seed S + N, so a run repeats exactly on its own. Prints
+one table row per run and a totals line on stdout, writes the same rows as CSV to OUT, and shows
+progress on stderr. Each task registers its columns, its run and its totals in TASKS.
+"""
+import argparse
+import csv
+import sys
+import time
+from collections import namedtuple
+
+import numpy as np
+
+from lab4.maze_sim import NOISE_PROFILES, MazeSimulation
+from lab4.maze_world import MazeError, load_world
+from lab4.sim_robot import SimRobot
+from lab4.task1 import Task1Controller
+from lab4.task2 import BATCH_COLUMNS as TASK2_COLUMNS, batch_run as run_task2, batch_totals as task2_totals
+
+MAX_SIM_TIME = 900.0    # s: a run that is not done by then has gone wrong
+
+BatchTask = namedtuple('BatchTask', [
+    'default_world',    # world name when --world is not given
+    'columns',          # CSV / table header
+    'run',              # run(robot, world) -> row dict (without start_cell)
+    'totals',           # totals(rows) -> the totals line
+])
+TASKS = {}
+
+
+def register(name, task):
+    TASKS[str(name)] = task
+
+
+def _run_task1(robot, world):
+    result = Task1Controller(robot, world).run()
+    return {'cells_covered': result.covered_cells, 'cells_total': result.cells_total,
+            'entries': len(result.entries), 'correct_entries': result.correct_entries,
+            'collisions': result.collisions, 'revisits': result.revisits,
+            'sim_time_s': round(result.sim_time, 3)}
+
+
+def _task1_totals(rows):
+    full = sum(1 for r in rows if r['cells_covered'] == r['cells_total'])
+    entries, correct = sum(r['entries'] for r in rows), sum(r['correct_entries'] for r in rows)
+    times = [r['sim_time_s'] for r in rows]
+    return ('totals: %d runs, full coverage on %d, collisions %d (runs with any: %d), correct estimates '
+            '%d/%d (%.1f%%), revisits %d, sim time median %.2f s (min %.2f, max %.2f)' % (
+                len(rows), full, sum(r['collisions'] for r in rows),
+                sum(1 for r in rows if r['collisions']), correct, entries,
+                100.0 * correct / max(entries, 1), sum(r['revisits'] for r in rows),
+                float(np.median(times)), min(times), max(times)))
+
+
+register('1', BatchTask('task1', ('start_cell', 'cells_covered', 'cells_total', 'entries',
+                                  'correct_entries', 'collisions', 'revisits', 'sim_time_s'),
+                        _run_task1, _task1_totals))
+register('2', BatchTask('task2', TASK2_COLUMNS, run_task2, task2_totals))
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        print('error: %s' % message, file=sys.stderr)
+        sys.exit(2)
+
+
+def parse_starts(text, n_starts):
+    """1-based start numbers from 'all' or 'N,M,..'."""
+    if text.strip() == 'all':
+        return list(range(1, n_starts + 1))
+    try:
+        starts = [int(s) for s in text.split(',') if s.strip()]
+    except ValueError:
+        raise MazeError('--starts must be all or comma-separated numbers, not %r' % text)
+    bad = [s for s in starts if not 1 <= s <= n_starts]
+    if not starts or bad:
+        raise MazeError('--starts %s: the world has starts 1..%d' % (text, n_starts))
+    return starts
+
+
+def format_table(columns, rows):
+    """Rows as an aligned text table under the column names."""
+    text = [[str(r[c]) for c in columns] for r in rows]
+    widths = [max([len(c)] + [len(t[i]) for t in text]) for i, c in enumerate(columns)]
+    lines = ['  '.join(c.rjust(w) for c, w in zip(columns, widths))]
+    lines += ['  '.join(v.rjust(w) for v, w in zip(t, widths)) for t in text]
+    return lines
+
+
+def run_batch(task, world, starts, noise, seed, progress=None):
+    """Row dicts of one run per start number."""
+    rows = []
+    for k, number in enumerate(starts, 1):
+        pose = world.start(number - 1)
+        robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise,
+                                        max_time=MAX_SIM_TIME))
+        began = time.time()
+        row = {'start_cell': world.cell_at(pose.x, pose.y)}
+        row.update(task.run(robot, world))
+        rows.append(row)
+        if progress:
+            progress('[%d/%d] start %d (cell %s): %s, %.1f s wall'
+                     % (k, len(starts), number, row['start_cell'],
+                        ' '.join('%s=%s' % (c, row[c]) for c in task.columns[1:]), time.time() - began))
+    return rows
+
+
+def main(argv=None):
+    parser = _Parser(prog='task_batch', description=__doc__.split('\n')[0])
+    parser.add_argument('--task', required=True, help='task number: %s' % ', '.join(sorted(TASKS)))
+    parser.add_argument('--world', help='package world name or FAIRIS .xml path (default: the task\'s)')
+    parser.add_argument('--starts', default='all', help='all (default) or N,M,.. (1-based start numbers)')
+    parser.add_argument('--noise', default='default', help='sensor noise profile: %s'
+                        % ', '.join(sorted(NOISE_PROFILES)))
+    parser.add_argument('--seed', type=int, default=0, help='base seed (run N uses seed + N)')
+    parser.add_argument('--csv', help='write the table as CSV here too')
+    args = parser.parse_args(argv)
+    if args.task not in TASKS:
+        parser.error('unknown task %r (tasks: %s)' % (args.task, ', '.join(sorted(TASKS))))
+    if args.noise not in NOISE_PROFILES:
+        parser.error('unknown noise profile %r (profiles: %s)' % (args.noise, ', '.join(sorted(NOISE_PROFILES))))
+    task = TASKS[args.task]
+    try:
+        world = load_world(args.world or task.default_world)
+        starts = parse_starts(args.starts, len(world.starts))
+        if not starts:
+            world.start(0)
+        out = open(args.csv, 'w', newline='') if args.csv else None
+    except MazeError as err:
+        parser.error(str(err))
+    except OSError as err:
+        parser.error('cannot write %s: %s' % (args.csv, err.strerror or err))
+    try:
+        rows = run_batch(task, world, starts, args.noise, args.seed,
+                         progress=lambda text: print(text, file=sys.stderr, flush=True))
+    except ValueError as err:      # a world the task cannot run in (e.g. no landmarks for Task 1)
+        parser.error(str(err))
+    for line in format_table(task.columns, rows):
+        print(line)
+    print(task.totals(rows))
+    if out:
+        with out:
+            writer = csv.DictWriter(out, task.columns, extrasaction='ignore')
+            writer.writeheader()
+            writer.writerows(rows)
+    return 0
