@@ -1,0 +1,63 @@
+# grid_localization parameters (README "Grid localization"). Loaded by launch/localize.launch
+# into the node's private namespace; `rosrun lab4 benchmark` reads the same file.
+# Angles are in degrees here; the node converts them.
+
+# Grid: x_min..x_max by y_min..y_max metres in `cell` squares, `heading_bins` heading bins
+# (bin k centred at k * 360 / heading_bins degrees).
+x_min: 0.0
+x_max: 10.0
+y_min: 0.0
+y_max: 8.0
+cell: 0.1
+heading_bins: 36
+
+# The known start (world frame of the tag map); the odometry frame is this pose.
+start_x: 1.65
+start_y: 0.15
+start_theta_deg: 90.0
+# Spread of the known-start prior (a Gaussian over the cells; 0 = one cell).
+initial_sigma_xy: 0.05
+initial_sigma_theta_deg: 5.0
+
+# Motion: accumulated odometry moves the belief once it reaches translation_step metres or
+# rotation_step degrees (kept below one cell / one bin so one 3-tap pass carries it). Noise:
+# translation_noise metres of standard deviation per noise_distance driven, rotation_noise
+# degrees per noise_angle turned, drift_noise degrees of heading per noise_distance driven;
+# variances grow linearly with the motion.
+translation_step: 0.06
+rotation_step_deg: 7.0
+translation_noise: 0.05
+noise_distance: 0.1
+rotation_noise_deg: 5.0
+noise_angle_deg: 10.0
+drift_noise_deg: 1.0
+
+# Measurement: Gaussian range and bearing noise of a tag detection, and the outlier probability
+# floor of each factor (0 = pure Gaussian; the collapse guard then may have to skip outliers).
+range_noise: 0.05
+bearing_noise_deg: 5.0
+outlier_probability: 0.001
+# Mass spread evenly over the grid after each measurement (recovery from a wrong lock).
+belief_floor: 1.0e-6
+
+# Reported pose: mean (probability-weighted mean of the 3x3x3 states around the most likely
+# one) or cell (centre of the most likely cell).
+estimate: mean
+
+# Bag topics.
+odom_topic: /odom
+tag_topic: /tag_detections
+# Console progress line (starting with '#') every this many percent of the bag; 0 = none.
+progress_percent: 10
+# Seconds to wait before the first step (lets late subscribers connect).
+start_delay: 0.0
+
+# rviz display (README "Watching it in rviz / plots"), in seconds of bag time: the pose, tf and
+# detection rays at most every display_period, the belief grid and both paths every
+# heavy_period; a path keeps a pose every path_spacing metres; rays vanish ray_hold after the
+# last detection; the belief heat map spans belief_decades powers of ten below its peak.
+display_period: 0.1
+heavy_period: 0.5
+path_spacing: 0.05
+ray_hold: 0.5
+belief_decades: 8.0

@@ -1,0 +1,121 @@
+"""ROS node: the grid (histogram) filter over a lab4-style bag, read directly with rosbag.
+
+Prints one line per step (lab4.console), writes the trajectory CSV as it goes (lab4.trajectory_log),
+publishes lab4/PoseEstimate on `estimate` and the rviz display (lab4.nodes.localization_display).
+"""
+import sys
+import time
+
+import rospy
+
+from lab4.bag_reader import BagError, read_bag
+from lab4.console import COLUMNS, step_line, summary_line
+from lab4.grid import GridError
+from lab4.grid_filter import GridFilter, Residuals
+from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
+                                    make_grid)
+from lab4.msg import PoseEstimate
+from lab4.nodes.localization_display import LocalizationDisplay
+from lab4.tag_map import TagMapError, load_tags
+from lab4.trajectory_log import TrajectoryLog, TrajectoryLogError
+
+INPUT_ERRORS = (BagError, TagMapError, GridError, SettingsError, TrajectoryLogError, ValueError)
+REQUIRED = ('bag', 'tags', 'output')
+
+
+def say(line):
+    print(line, flush=True)
+
+
+class GridLocalizationNode(object):
+    """Reads the private parameters (launch args over config/localize.yaml) and runs one bag."""
+
+    def __init__(self):
+        # The YAML defaults under the parameter server's values: `rosrun` works without it.
+        self.params = dict(load_defaults(), **rospy.get_param('~', {}))
+        self.pub = rospy.Publisher('estimate', PoseEstimate, queue_size=10000)
+
+    def run(self):
+        p = self.params
+        missing = [name for name in REQUIRED if name not in p]
+        if missing:
+            print('error: parameter %s not set (use roslaunch lab4 localize.launch, or rosrun lab4 '
+                  'grid_localization _bag:=BAG _tags:=CSV _output:=CSV)'
+                  % ', '.join('~' + m for m in missing), file=sys.stderr, flush=True)
+            return 2
+        bag, tags_path, note = choose_inputs(
+            p['bag'], p['tags'], p.get('default_bag'), p.get('default_tags'),
+            p.get('fallback_bag'), p.get('fallback_tags'))
+        initial = p.get('initial_pose', 'known')
+        say('# grid_localization: %sbag %s, tags %s, initial pose %s, output %s'
+            % ('%s; ' % note if note else '', bag, tags_path, initial, p['output']))
+        rospy.sleep(float(p.get('start_delay', 0.0)))
+        started = time.time()
+        try:
+            stream = read_bag(bag, p['odom_topic'], p['tag_topic'])
+            tags = load_tags(tags_path)
+            grid = make_grid(p)
+            localizer = GridFilter(grid, tags, initial_pose=initial, warn=self._warn,
+                                   **filter_arguments(p))
+            log = TrajectoryLog(p['output'])
+        except INPUT_ERRORS as err:
+            print('error: %s' % err, file=sys.stderr, flush=True)
+            return 2
+        say('# %s; %r' % (stream.summary(), grid))
+        display = LocalizationDisplay(grid, tags)
+        display.publish_static()
+        residuals = Residuals(tags)
+        with log:
+            interrupted = self._loop(stream, localizer, log, display, residuals,
+                                     float(p.get('rate', 0.0)))
+        plot = display.finish(p['output'])
+        say('# trajectory %s%s' % (p['output'], ', plot %s' % plot if plot else ''))
+        say(summary_line(localizer.counts, residuals.summary(), time.time() - started, interrupted))
+        if p.get('linger', False) and not rospy.is_shutdown():
+            say('# done; still publishing for rviz (Ctrl-C to quit)')
+            rospy.spin()
+        return 0
+
+    def _warn(self, message):
+        say('# warning: %s' % message)
+
+    def _loop(self, stream, localizer, log, display, residuals, rate):
+        """Run every step; True if stopped by shutdown (Ctrl-C) before the end of the bag."""
+        events = stream.events
+        first, last = (events[0].stamp, events[-1].stamp) if events else (0.0, 0.0)
+        percent = float(self.params.get('progress_percent', 0))
+        next_progress = percent
+        started = time.time()
+        say(COLUMNS)
+        for step in localizer.run(events):
+            if rate > 0:
+                ahead = (step.stamp - first) / rate - (time.time() - started)
+                if ahead > 0:
+                    time.sleep(ahead)
+            say(step_line(step))
+            log.write(step.stamp, step.index, step.pose, step.probability)
+            residuals.add(step)
+            self._publish(step, localizer.counts['steps'])
+            display.update(step.stamp, step.pose, step.odom_world, step.odom,
+                           localizer.belief_xy(), step.detections)
+            done = 100.0 * (step.stamp - first) / (last - first) if last > first else 100.0
+            if percent > 0 and done >= next_progress:
+                say('# progress %3.0f%% (%.1f of %.1f s of bag, %.2f s wall)'
+                    % (done, step.stamp - first, last - first, time.time() - started))
+                next_progress += percent
+            if rospy.is_shutdown():
+                return True
+        return False
+
+    def _publish(self, step, index):
+        msg = PoseEstimate(step=step.kind, step_index=index, probability=step.probability)
+        msg.header.stamp = rospy.Time.from_sec(step.stamp)
+        msg.header.frame_id = 'map'
+        msg.i, msg.j, msg.k = step.index
+        msg.x, msg.y, msg.theta = step.pose
+        self.pub.publish(msg)
+
+
+def main():
+    rospy.init_node('grid_localization')
+    sys.exit(GridLocalizationNode().run())

@@ -1,0 +1,24 @@
+import os
+
+from lab4.benchmark import main
+
+PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def test_benchmark_on_the_synthetic_bag(capsys):
+    data = os.path.join(PKG_DIR, 'data')
+    assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                 '--tags', os.path.join(data, 'synthetic_tags.csv'),
+                 '--cell', '0.2', '--heading-bins', '18']) == 0
+    out = capsys.readouterr().out
+    assert 'resolution 0.2 m / 20 deg: 50 x 40 x 18 = 36000 states' in out
+    for phrase in ('read', 'motion', 'measurement', 'steps/s', 'peak memory', 'filter median',
+                   'odometry alone median'):
+        assert phrase in out
+    assert out.count('resolution') == 1
+
+
+def test_benchmark_bad_input(tmp_path, capsys):
+    assert main(['--bag', str(tmp_path / 'none.bag'),
+                 '--tags', os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv')]) == 2
+    assert capsys.readouterr().err.startswith('error: bag not found')

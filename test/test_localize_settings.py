@@ -1,0 +1,42 @@
+import math
+
+import pytest
+
+from lab4.grid_filter import GridFilter
+from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
+                                    make_grid)
+
+
+def test_defaults_are_the_spec_values():
+    params = load_defaults()
+    grid = make_grid(params)
+    assert (grid.nx, grid.ny, grid.nk, grid.cell) == (100, 80, 36, 0.1)
+    args = filter_arguments(params)
+    assert args['start'] == pytest.approx((1.65, 0.15, math.radians(90)))
+    assert args['range_noise'] == 0.05
+    assert args['bearing_noise'] == pytest.approx(math.radians(5))
+    assert args['translation_noise'] == 0.05
+    assert args['rotation_noise'] == pytest.approx(math.radians(5))
+    GridFilter(grid, {1: (1.0, 1.0, 0.0)}, **args)   # every argument is one the filter takes
+
+
+@pytest.mark.parametrize('name, value', [('cell', 'big'), ('heading_bins', 3.5),
+                                         ('range_noise', float('inf')), ('start_x', True)])
+def test_bad_parameters(name, value):
+    params = dict(load_defaults(), **{name: value})
+    with pytest.raises(SettingsError, match=name):
+        make_grid(params)
+        filter_arguments(params)
+
+
+def test_missing_default_bag_falls_back_to_the_synthetic_bag(tmp_path):
+    default, tags = str(tmp_path / 'lab4.bag'), str(tmp_path / 'tags.csv')
+    args = (default, tags, 'syn.bag', 'syn.csv')
+    bag, tag_map, note = choose_inputs(default, tags, *args)
+    assert (bag, tag_map) == ('syn.bag', 'syn.csv') and 'not found' in note
+    # Explicit tags are kept.
+    assert choose_inputs(default, 'mine.csv', *args)[:2] == ('syn.bag', 'mine.csv')
+    # An explicit (even missing) bag is never replaced; an existing default is used.
+    assert choose_inputs('/elsewhere.bag', tags, *args) == ('/elsewhere.bag', tags, None)
+    (tmp_path / 'lab4.bag').write_bytes(b'')
+    assert choose_inputs(default, tags, *args) == (default, tags, None)
