@@ -22,3 +22,4 @@ task2_controller:
   log_csv: ''             # run log CSV; empty: $ROS_HOME/lab4/task2_log.csv
   plot_png: ''            # filter estimate vs GPS cell and belief over time; empty: $ROS_HOME/lab4/task2_log.png
   positions_png: ''       # estimated vs GPS positions; empty: $ROS_HOME/lab4/task2_positions.png
+  move_attempts: 3        # fresh lidar checks before a way the navigator finds blocked is given up

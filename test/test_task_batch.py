@@ -46,3 +46,21 @@ def test_parse_starts_and_table():
     with pytest.raises(MazeError):
         parse_starts('4', 3)
     assert format_table(['a', 'bb'], [{'a': 10, 'bb': 2}]) == [' a  bb', '10   2']
+
+
+def test_batch_task2_columns_and_totals(tmp_path, capsys):
+    out = tmp_path / 'batch2.csv'
+    assert main(['--task', '2', '--starts', '7,13', '--csv', str(out)]) == 0
+    stdout, _ = capsys.readouterr()
+    lines = stdout.splitlines()
+    columns = ('start_cell,distinct_cells,reachable_cells,revisits,collisions,'
+               'truth_in_maxima_every_entry,converged_entry,sim_time_s').split(',')
+    assert lines[0].split() == columns
+    with open(str(out), newline='') as f:
+        assert f.readline().strip() == ','.join(columns)
+        rows = list(csv.DictReader(f, columns))
+    assert [r['start_cell'] for r in rows] == ['7', '13']
+    assert all(int(r['distinct_cells']) >= 15 and r['collisions'] == '0' for r in rows)
+    assert all(r['truth_in_maxima_every_entry'] == 'true' and r['converged_entry'] != '' for r in rows)
+    assert lines[-1].startswith('totals: 2 runs, >= 15 (or all reachable) cells on 2, collisions 0')
+    assert 'filter converged on 2/2' in lines[-1]

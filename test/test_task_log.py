@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lab4.maze_world import load_world
-from lab4.task_log import RunLog, TaskLogError, format_cell_grid, plot_positions
+from lab4.task_log import RunLog, TaskLogError, format_cell_grid, plot_cell_series, plot_positions
 
 
 def test_cell_grid_is_laid_out_like_the_arena():
@@ -39,4 +39,11 @@ def test_plot_is_written(tmp_path):
     world = load_world('task1')
     path = tmp_path / 'plot.png'
     plot_positions(str(path), world, [(-2, 2), (-1, 2)], [(-1.98, 2.0), (-1.02, 1.99)], [True, False], 't')
+    assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_cell_series_plot_is_written(tmp_path):
+    path = tmp_path / 'series.png'
+    plot_cell_series(str(path), [0.0, 1.0, 2.0], [13, 12, 11], [[2, 13], [12], [10]], [0.06, 0.5, 0.9],
+                     [4.2, 1.5, 0.4], candidates=[[2, 13], [12, 3], [11, 16]], title='t')
     assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
