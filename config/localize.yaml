@@ -52,12 +52,15 @@ progress_percent: 10
 # Seconds to wait before the first step (lets late subscribers connect).
 start_delay: 0.0
 
-# rviz display (README "Watching it in rviz / plots"), in seconds of bag time: the pose, tf and
-# detection rays at most every display_period, the belief grid and both paths every
-# heavy_period; a path keeps a pose every path_spacing metres; rays vanish ray_hold after the
-# last detection; the belief heat map spans belief_decades powers of ten below its peak.
+# rviz display (README "Watching it in rviz / plots"). Throttles, in seconds of bag time (a
+# real-time replay) and of wall time (a flat-out run): the pose, tf and detection rays at most
+# every display_period / display_wall_period, the belief grid and both paths every heavy_period /
+# heavy_wall_period. A path keeps a pose every path_spacing metres; rays vanish ray_hold seconds
+# after the last detection; the belief heat map spans belief_decades powers of ten below its peak.
 display_period: 0.1
+display_wall_period: 0.04
 heavy_period: 0.5
+heavy_wall_period: 0.2
 path_spacing: 0.05
 ray_hold: 0.5
 belief_decades: 8.0

@@ -1,0 +1,37 @@
+<launch>
+  <!-- Grid localization on a recorded bag (README "Grid localization"). -->
+  <arg name="bag" default="$(find lab4)/data/lab4.bag"/>
+  <arg name="tags" default="$(find lab4)/data/tag_groundtruth.csv"/>
+  <arg name="output" default="$(env HOME)/.ros/lab4_trajectory.csv"/>
+  <arg name="initial_pose" default="known"/>
+  <!-- 0 = as fast as possible; 1.0 = real time. -->
+  <arg name="rate" default="0"/>
+  <!-- auto: rviz when a display is available. -->
+  <arg name="rviz" default="auto"/>
+  <!-- With rviz the node stays up after the bag so the final state stays on screen. -->
+  <!-- arg() turns "true"/"false" into booleans, hence str().lower(). -->
+  <arg name="show_rviz" value="$(eval str(arg('rviz')).lower() == 'true' or (arg('rviz') == 'auto' and optenv('DISPLAY', '') != ''))"/>
+
+  <!-- Debian's ROS runs on /usr/bin/python3; scripts use #!/usr/bin/env python3. -->
+  <env name="PATH" value="/usr/bin:$(env PATH)"/>
+  <node pkg="lab4" type="grid_localization" name="grid_localization" output="screen"
+        required="true">
+    <rosparam command="load" file="$(find lab4)/config/localize.yaml"/>
+    <param name="bag" value="$(arg bag)"/>
+    <param name="tags" value="$(arg tags)"/>
+    <param name="output" value="$(arg output)"/>
+    <param name="initial_pose" value="$(arg initial_pose)"/>
+    <param name="rate" value="$(arg rate)" type="double"/>
+    <param name="linger" value="$(arg show_rviz)"/>
+    <!-- Without data/lab4.bag the default run uses the package's synthetic bag. -->
+    <param name="default_bag" value="$(find lab4)/data/lab4.bag"/>
+    <param name="default_tags" value="$(find lab4)/data/tag_groundtruth.csv"/>
+    <param name="fallback_bag" value="$(find lab4)/data/synthetic.bag"/>
+    <param name="fallback_tags" value="$(find lab4)/data/synthetic_tags.csv"/>
+  </node>
+
+  <!-- rviz with the shipped view (README "Watching it in rviz / plots"). Not required: without a
+       usable display rviz exits and the run goes on. -->
+  <node if="$(arg show_rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find lab4)/config/localize.rviz"/>
+</launch>

@@ -1,0 +1,181 @@
+"""The lab-report figure of a localization run: tags, odometry-only path, estimated path, truth.
+
+One function draws it (plot_trajectory); the display's finish() and `rosrun lab4 plot_trajectory`
+both go through plot_run_files, so the two figures are the same. CSV reading, interpolation of
+the truth and the odometry-only track come from trajectory_score, which scores the same files.
+"""
+import argparse
+import math
+import os
+import sys
+
+import numpy as np
+
+from lab4.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError, pose_at,
+                                   read_columns)
+
+
+def position_error(estimate, truth):
+    """(mask of the estimates within the truth's time span, their distance in m to the truth
+    interpolated at their stamps)."""
+    stamps = estimate['stamp']
+    inside = (stamps >= truth['stamp'][0]) & (stamps <= truth['stamp'][-1])
+    x, y, _ = pose_at(truth, stamps[inside])
+    return inside, np.hypot(estimate['x'][inside] - x, estimate['y'][inside] - y)
+
+
+def plot_trajectory(out_png, estimate, tags=None, odometry=None, truth=None, extent=None,
+                    colour_by='probability'):
+    """Write the figure to `out_png`.
+
+    estimate: dict of arrays with ESTIMATE_COLUMNS; tags: {id: (x, y, z)}; odometry: (n, 2)
+    world positions of the odometry-only path; truth: dict of arrays with TRUTH_COLUMNS;
+    extent: (x_min, x_max, y_min, y_max) of the grid, drawn as a frame; colour_by:
+    'probability' or 'time'.
+    """
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+
+    t0 = estimate['stamp'][0]
+    elapsed = estimate['stamp'] - t0
+    panels = 3 if truth is None else 4  # map, legend, probability (, error)
+    # Fixed margins: matplotlib's constrained layout would double the time the figure takes.
+    height = 10.5 if truth is None else 12.5
+    fig = plt.figure(figsize=(10, height))
+    grid = fig.add_gridspec(panels, 1, height_ratios=[4.5, 0.3] + [1] * (panels - 2),
+                            left=0.08, right=0.97, top=1 - 0.4 / height, bottom=0.55 / height,
+                            hspace=0.3)
+    ax = fig.add_subplot(grid[0])
+
+    if extent is not None:
+        x0, x1, y0, y1 = extent
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor='0.6',
+                               linewidth=1.0, label='grid extent'))
+    if tags:
+        ids = sorted(tags)
+        txy = np.array([tags[i][:2] for i in ids], dtype=float)
+        ax.scatter(txy[:, 0], txy[:, 1], marker='s', s=70, color='tab:orange', edgecolor='black',
+                   zorder=4, label='AprilTags')
+        for tag_id, (x, y) in zip(ids, txy):
+            ax.annotate(str(tag_id), (x, y), xytext=(5, 5), textcoords='offset points',
+                        fontsize=9, zorder=5)
+    if odometry is not None and len(odometry):
+        odometry = np.asarray(odometry, dtype=float)
+        ax.plot(odometry[:, 0], odometry[:, 1], '--', color='tab:red', linewidth=1.5,
+                label='odometry only', zorder=2)
+    if truth is not None:
+        ax.plot(truth['x'], truth['y'], '-', color='black', linewidth=1.5, label='truth', zorder=2)
+
+    if colour_by == 'time':
+        values, label, vmax = elapsed, 'time since start (s)', None
+    else:
+        values, label = estimate['probability'], 'probability of the most likely cell'
+        vmax = max(float(values.max()), 1e-12)
+    ax.plot(estimate['x'], estimate['y'], '-', color='tab:blue', linewidth=0.8, alpha=0.5,
+            zorder=3)
+    points = ax.scatter(estimate['x'], estimate['y'], c=values, cmap='viridis', vmin=0.0,
+                        vmax=vmax, s=12, zorder=3, label='estimate')
+    # Beside the map as drawn (equal aspect shrinks it inside its grid cell).
+    fig.colorbar(points, cax=make_axes_locatable(ax).append_axes('right', size='2.5%', pad=0.1),
+                 label=label)
+    ax.plot(estimate['x'][0], estimate['y'][0], '^', color='tab:green', markersize=11,
+            markeredgecolor='black', zorder=6, label='start')
+    ax.plot(estimate['x'][-1], estimate['y'][-1], 'X', color='tab:purple', markersize=11,
+            markeredgecolor='black', zorder=6, label='end')
+    ax.set_aspect('equal')
+    ax.set_xlabel('x (m)')
+    ax.set_ylabel('y (m)')
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    # Below the map, where it can hide no tag or path.
+    legend = fig.add_subplot(grid[1])
+    legend.axis('off')
+    legend.legend(*ax.get_legend_handles_labels(), loc='center', ncol=4, fontsize=9)
+    ax.set_title('Grid localization: %d steps over %.1f s' % (len(elapsed), elapsed[-1]))
+
+    axp = fig.add_subplot(grid[2])
+    axp.plot(elapsed, estimate['probability'], color='tab:blue', linewidth=1.0)
+    axp.set_ylabel('probability')
+    axp.set_ylim(bottom=0.0)
+    axp.grid(True, linewidth=0.4, alpha=0.5)
+    axp.set_title('probability of the most likely cell', fontsize=10)
+    if truth is not None:
+        inside, error = position_error(estimate, truth)
+        axe = fig.add_subplot(grid[3], sharex=axp)
+        axe.plot(elapsed[inside], error, color='black', linewidth=1.0)
+        axe.set_ylabel('error (m)')
+        axe.set_ylim(0.0, max(float(error.max(initial=0.0)) * 1.15, 0.05))
+        axe.grid(True, linewidth=0.4, alpha=0.5)
+        if len(error):
+            axe.set_title('position error against truth: median %.3f m, 95th percentile %.3f m, '
+                          'max %.3f m' % (np.median(error), np.percentile(error, 95), error.max()),
+                          fontsize=10)
+        axe.set_xlabel('time since start (s)')
+    else:
+        axp.set_xlabel('time since start (s)')
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+    return out_png
+
+
+def png_path(csv_path):
+    """The PNG beside a CSV: same folder, same stem."""
+    return os.path.splitext(csv_path)[0] + '.png'
+
+
+def plot_run_files(csv_path, tags=None, odometry=None, truth_path=None, extent=None,
+                   out_png=None, colour_by='probability'):
+    """Read the estimate CSV (and truth CSV) and write the figure; return the PNG path."""
+    estimate = read_columns(csv_path, ESTIMATE_COLUMNS)
+    truth = read_columns(truth_path, TRUTH_COLUMNS) if truth_path else None
+    return plot_trajectory(out_png or png_path(csv_path), estimate, tags=tags, odometry=odometry,
+                           truth=truth, extent=extent, colour_by=colour_by)
+
+
+def main(argv=None):
+    """`rosrun lab4 plot_trajectory ESTIMATE_CSV [--truth CSV] [--tags CSV] [--bag BAG]
+    [--out PNG]`; returns the exit status."""
+    from lab4.grid import Grid, GridError
+    from lab4.tag_map import TagMapError, load_tags
+    from lab4.trajectory_score import odometry_estimate
+
+    parser = argparse.ArgumentParser(
+        prog='plot_trajectory',
+        description='Plot a trajectory CSV (stamp,i,j,k,x,y,theta,probability) to a PNG: the '
+                    'figure the localization run writes when it ends.')
+    parser.add_argument('estimate', help='trajectory CSV of the filter')
+    parser.add_argument('--truth', help='ground-truth CSV (stamp,x,y,theta), e.g. data/'
+                                        'synthetic_truth.csv: adds the truth and an error panel')
+    parser.add_argument('--tags', help='tag map CSV (id, x, y, z), e.g. tag_groundtruth.csv')
+    parser.add_argument('--bag', help='the bag of the run: adds the odometry-only path')
+    parser.add_argument('--start', type=float, nargs=3, default=(1.65, 0.15, 90.0),
+                        metavar=('X', 'Y', 'DEG'), help='start pose of the odometry-only path, '
+                                                         'm, m, degrees (%(default)s)')
+    parser.add_argument('--extent', type=float, nargs=4, default=(0.0, 10.0, 0.0, 8.0),
+                        metavar=('X_MIN', 'X_MAX', 'Y_MIN', 'Y_MAX'),
+                        help='grid extent drawn as a frame, m (%(default)s)')
+    parser.add_argument('--colour', choices=('probability', 'time'), default='probability',
+                        help='what colours the estimated path (%(default)s)')
+    parser.add_argument('--out', help='PNG to write (default: the CSV with .png)')
+    args = parser.parse_args(argv)
+    try:
+        estimate = read_columns(args.estimate, ESTIMATE_COLUMNS)
+        tags = load_tags(args.tags) if args.tags else None
+        odometry = None
+        if args.bag:
+            start = (args.start[0], args.start[1], math.radians(args.start[2]))
+            track = odometry_estimate(args.bag, start, estimate['stamp'], Grid(*args.extent))
+            odometry = np.column_stack([track['x'], track['y']])
+        out = plot_run_files(args.estimate, tags=tags, odometry=odometry, truth_path=args.truth,
+                             extent=args.extent, out_png=args.out, colour_by=args.colour)
+    except (ScoreError, TagMapError, GridError) as err:
+        print('error: %s' % err, file=sys.stderr)
+        return 2
+    except OSError as err:
+        print('error: cannot write %s: %s' % (args.out or png_path(args.estimate),
+                                              err.strerror or err), file=sys.stderr)
+        return 2
+    print(out)
+    return 0
