@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-from lab4.maze_world import DIRECTIONS
+from lab4.maze_world import DIRECTIONS, wall_string
 from lab4.robot_interface import LIDAR_RAYS
 from lab4.sim_robot import SimRobot
-from lab4.wall_sensing import direction_rays, observe_walls, wall_string, wall_threshold
+from lab4.wall_sensing import direction_rays, observe_walls, wall_threshold
 
 
 def read_at(robot, x, y, theta):

@@ -20,7 +20,7 @@ import numpy as np
 
 from lab4.diff_drive import wheel_velocities
 from lab4.maze_world import DEFAULT_WALL_WIDTH
-from lab4.robot_interface import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS, lidar_ray_angles
+from lab4.robot_interface import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS, lidar_median_range
 
 # Compass heading (degrees, 0 east, counter-clockwise) of each grid direction.
 HEADINGS = {'E': 0.0, 'N': 90.0, 'W': 180.0, 'S': 270.0}
@@ -107,7 +107,6 @@ class CellNavigator(object):
         # Distance from a cell centre to the face of a wall on that cell's edge.
         self.wall_face = 0.5 * self.cell_size - 0.5 * wall_width
         self.target_heading = direction_heading(nearest_direction(self.tracker.heading))
-        self._angles = lidar_ray_angles()
 
     @property
     def heading(self):
@@ -186,8 +185,7 @@ class CellNavigator(object):
                 break
             speed = min(self.params.max_wheel * WHEEL_RADIUS,
                         math.sqrt(2.0 * self.params.linear_decel * remaining), remaining / self.dt)
-            error = math.radians(angle_diff(self.target_heading, self.tracker.heading))
-            self.step(*wheel_velocities(speed, self.params.heading_gain * error))
+            self.step(*wheel_velocities(speed, self.params.heading_gain * self._heading_error()))
             travelled = self.tracker.distance - start
             while on_cell is not None and (passed + 1) * self.cell_size <= travelled + 1e-6 \
                     and (passed + 1) * self.cell_size < distance - 0.5 * self.cell_size:
@@ -204,12 +202,12 @@ class CellNavigator(object):
     # -- lidar ------------------------------------------------------------------------------
     def front_range(self):
         """Median lidar range along the target heading (m, inf when nothing is hit)."""
-        ranges = np.asarray(self.robot.get_lidar_range_image(), dtype=float)
-        offset = math.radians(angle_diff(self.target_heading, self.tracker.heading))
-        rel = np.abs((self._angles - offset + math.pi) % (2.0 * math.pi) - math.pi)
-        rays = ranges[rel <= math.radians(self.params.front_half_width)]
-        rays = rays[np.isfinite(rays)]
-        return float(np.median(rays)) if rays.size else math.inf
+        return lidar_median_range(self.robot.get_lidar_range_image(), self._heading_error(),
+                                  math.radians(self.params.front_half_width))
+
+    def _heading_error(self):
+        """Target heading minus the current one (rad, wrapped): the target's bearing from forward."""
+        return math.radians(angle_diff(self.target_heading, self.tracker.heading))
 
     def _lidar_remaining(self, remaining):
         """Distance to the target centre by the forward lidar, or None. A wall face ahead sits

@@ -17,7 +17,7 @@ import numpy as np
 
 from lab4.camera_recognition import FIELD_OF_VIEW, IMAGE_WIDTH, LENS_OFFSET
 from lab4.cell_navigation import angle_diff
-from lab4.robot_interface import lidar_ray_angles
+from lab4.robot_interface import lidar_median_range
 
 SOURCES = ('camera', 'lidar')
 COLOUR_TOLERANCE = 0.3      # max distance in RGB between a recognised colour and a landmark's
@@ -41,11 +41,7 @@ def camera_range_bearing(obj, lens_offset=LENS_OFFSET):
 
 def lidar_distance(ranges, bearing, radius, half_width_deg=1.0):
     """Range + radius along the rays within half_width_deg of `bearing` (median; inf if none hit)."""
-    ranges = np.asarray(ranges, dtype=float)
-    angles = lidar_ray_angles(ranges.size)
-    off = np.abs((angles - bearing + math.pi) % (2.0 * math.pi) - math.pi)
-    rays = ranges[(off <= math.radians(half_width_deg)) & np.isfinite(ranges)]
-    return float(np.median(rays)) + radius if rays.size else math.inf
+    return lidar_median_range(ranges, bearing, math.radians(half_width_deg)) + radius
 
 
 def rotation_to_see(position, heading, landmarks, skip=(), sign=1.0, fov=FIELD_OF_VIEW):

@@ -28,6 +28,11 @@ DIRECTIONS = ('W', 'N', 'E', 'S')
 DIRECTION_VECTORS = {'W': (-1, 0), 'N': (0, 1), 'E': (1, 0), 'S': (0, -1)}
 
 
+def wall_string(walls):
+    """'1100'-style WNES string of four wall flags, as the course writes wall configurations."""
+    return ''.join('1' if w else '0' for w in walls)
+
+
 class MazeError(Exception):
     """A maze that cannot be used; the message is one line meant for the user."""
 
@@ -74,29 +79,30 @@ class World(object):
     def cell_center(self, cell):
         """Centre (x, y) of 1-based cell number `cell`."""
         self._check_cell(cell)
-        row, col = divmod(cell - 1, self.cols)
-        return (self.x_min + (col + 0.5) * self.cell_size, self.y_max - (row + 0.5) * self.cell_size)
+        return self._centre(*divmod(cell - 1, self.cols))
 
     def cell_centers(self):
         """(n_cells, 2) array of every cell centre, index c-1 for cell c."""
-        row, col = np.divmod(np.arange(self.n_cells), self.cols)
-        return np.column_stack((self.x_min + (col + 0.5) * self.cell_size,
-                                self.y_max - (row + 0.5) * self.cell_size))
+        return np.column_stack(self._centre(*np.divmod(np.arange(self.n_cells), self.cols)))
+
+    def _centre(self, row, col):
+        """(x, y) of the centre of the cell(s) at 0-based `row` (from the north) and `col`."""
+        return (self.x_min + (col + 0.5) * self.cell_size, self.y_max - (row + 0.5) * self.cell_size)
 
     def cell_at(self, x, y):
         """1-based cell containing (x, y), or None outside the arena."""
-        col = int(math.floor((x - self.x_min) / self.cell_size))
-        row = int(math.floor((self.y_max - y) / self.cell_size))
-        if 0 <= col < self.cols and 0 <= row < self.rows:
-            return row * self.cols + col + 1
-        return None
+        return self._cell(int(math.floor((self.y_max - y) / self.cell_size)),
+                          int(math.floor((x - self.x_min) / self.cell_size)))
 
     def neighbour(self, cell, direction):
         """The cell one step towards `direction` ('W', 'N', 'E', 'S'), or None off the grid."""
         self._check_cell(cell)
         row, col = divmod(cell - 1, self.cols)
         dx, dy = DIRECTION_VECTORS[direction]
-        row, col = row - dy, col + dx
+        return self._cell(row - dy, col + dx)
+
+    def _cell(self, row, col):
+        """1-based number of the cell at 0-based `row` (from the north) and `col`; None off the grid."""
         if 0 <= col < self.cols and 0 <= row < self.rows:
             return row * self.cols + col + 1
         return None
@@ -112,7 +118,7 @@ class World(object):
 
     def wall_string(self, cell):
         """'1100'-style WNES string of a cell, as in the course's wall table."""
-        return ''.join('1' if w else '0' for w in self.wall_table[cell - 1])
+        return wall_string(self.wall_table[cell - 1])
 
     def start(self, index):
         """Start pose number `index` (0-based) of the file's start list."""
@@ -195,13 +201,16 @@ def parse_fairis_xml(text, name='maze', cell_size=1.0):
 
 def load_fairis_xml(path, cell_size=1.0):
     """Load a FAIRIS maze XML file; MazeError with a one-line reason on bad input."""
-    name = os.path.basename(path)
+    return parse_fairis_xml(_read(path, 'maze', 'rb'), name=os.path.basename(path), cell_size=cell_size)
+
+
+def _read(path, what, mode='r'):
+    """The contents of the `what` file at `path`; MazeError with a one-line reason."""
     try:
-        with open(path, 'rb') as f:
-            text = f.read()
+        with open(path, mode) as f:
+            return f.read()
     except OSError as err:
-        raise MazeError('cannot read maze file %s: %s' % (path, err.strerror or err))
-    return parse_fairis_xml(text, name=name, cell_size=cell_size)
+        raise MazeError('cannot read %s file %s: %s' % (what, path, err.strerror or err))
 
 
 def package_worlds():
@@ -250,13 +259,8 @@ def load_world(name_or_path):
         if not os.path.isfile(path):
             raise MazeError('unknown world %r (package worlds: %s; or give a FAIRIS .xml path)'
                             % (name_or_path, ', '.join(package_worlds()) or 'none'))
-    try:
-        with open(path, 'r') as f:
-            text = f.read()
-    except OSError as err:
-        raise MazeError('cannot read world file %s: %s' % (path, err.strerror or err))
     name = os.path.basename(path)
-    return parse_world_yaml(text, name=name[:-5] if path.startswith(WORLDS_DIR) else name)
+    return parse_world_yaml(_read(path, 'world'), name=name[:-5] if path.startswith(WORLDS_DIR) else name)
 
 
 def resolve_start(world, spec, rng):

@@ -5,9 +5,12 @@ and unit tests) and one over the simulator node's ROS topics. A Webots/FAIRIS co
 replacing `robot.step(robot.timestep)` loops and sensor calls one for one.
 """
 import abc
+import math
 from collections import namedtuple
 
 import numpy as np
+
+from lab4.pose2d import wrap
 
 TIMESTEP_MS = 32
 WHEEL_RADIUS = 0.043          # m
@@ -20,6 +23,20 @@ def lidar_ray_angles(n_rays=LIDAR_RAYS):
     """Angle (rad, counter-clockwise from forward) of every ray of the FAIRIS range image: ray i
     points 3.14 - i * 6.28 / (n - 1), so index 0 is backwards, 200 left, 400 forward, 600 right."""
     return 3.14 - np.arange(n_rays) * 6.28 / (n_rays - 1)
+
+
+def lidar_rays_toward(bearing, half_width, n_rays=LIDAR_RAYS):
+    """Indices of the rays within `half_width` (rad) of `bearing` (rad, CCW from forward)."""
+    return np.flatnonzero(np.abs(wrap(lidar_ray_angles(n_rays) - bearing)) <= half_width)
+
+
+def lidar_median_range(ranges, bearing, half_width):
+    """Median range (m) of the rays within `half_width` (rad) of `bearing` (rad, CCW from forward)
+    that hit something; inf when none does."""
+    ranges = np.asarray(ranges, dtype=float)
+    rays = ranges[lidar_rays_toward(bearing, half_width, ranges.size)]
+    rays = rays[np.isfinite(rays)]
+    return float(np.median(rays)) if rays.size else math.inf
 
 
 class RecognizedObject(namedtuple('RecognizedObject',

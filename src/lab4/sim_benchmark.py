@@ -55,7 +55,7 @@ def in_process(world, sim_seconds, seed=0):
     rows.append(('in-process, all sensors read every step', robot.get_time(), wall, ''))
 
     robot = SimRobot.from_world(world, start='index:0', seed=seed)
-    ((steps, collisions), wall) = measure(lambda: wander(robot, sim_seconds))
+    ((_, collisions), wall) = measure(lambda: wander(robot, sim_seconds))
     rows.append(('in-process + wander controller', robot.get_time(), wall, '%d collisions' % collisions))
     return rows
 

@@ -13,18 +13,18 @@ just made as the prediction, this measurement as the update, and report its best
 from collections import namedtuple
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
-from lab4.cell_filter import CellFilter, best_cells, entropy_bits, move_targets
+from lab4.cell_filter import CellFilter, best_cells, entropy_bits
 from lab4.cell_navigation import BlockedMove, CellNavigator, SimulationEnded
+from lab4.coverage_planner import CoverageGraph
 from lab4.exploration import DepthFirstExplorer
 from lab4.landmark_model import cell_landmark_distances, cell_likelihood
 from lab4.landmark_sensing import LandmarkScan
+from lab4.maze_world import wall_string
 from lab4.task1 import landmark_names
 from lab4.task_log import format_cell_grid, plot_cell_series, plot_positions
 from lab4.wall_model import WallSensorModel
-from lab4.wall_sensing import DEFAULT_HALF_WIDTH_DEG, observe_walls, wall_string
+from lab4.wall_sensing import DEFAULT_HALF_WIDTH_DEG, observe_walls
 
 Task2Settings = namedtuple('Task2Settings', 'min_cells p_move p_wall_given_wall p_open_given_open '
                                             'ray_half_width_deg landmark_sigma move_attempts')
@@ -110,11 +110,7 @@ def converged_entry(entries):
 
 def reachable_cells(world, cell):
     """How many cells (itself included) can be reached from `cell` through open edges."""
-    index = np.arange(world.n_cells)
-    edges = np.concatenate([np.column_stack((index, t)) for t in move_targets(world).values()])
-    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(world.n_cells,) * 2)
-    _, label = connected_components(graph, directed=False)
-    return int(np.count_nonzero(label == label[cell - 1]))
+    return len(CoverageGraph(world).reachable(cell))
 
 
 BATCH_COLUMNS = ('start_cell', 'distinct_cells', 'reachable_cells', 'revisits', 'collisions',

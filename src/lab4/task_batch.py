@@ -9,13 +9,13 @@ one table row per run and a totals line on stdout, writes the same rows as CSV t
 progress on stderr. Each task registers its columns, its run and its totals in TASKS.
 """
 import argparse
-import csv
 import sys
 import time
 from collections import namedtuple
 
 import numpy as np
 
+from lab4.live_csv import LiveCsv
 from lab4.maze_sim import NOISE_PROFILES, MazeSimulation
 from lab4.maze_world import MazeError, load_world
 from lab4.sim_robot import SimRobot
@@ -92,8 +92,8 @@ def format_table(columns, rows):
     return lines
 
 
-def run_batch(task, world, starts, noise, seed, progress=None):
-    """Row dicts of one run per start number."""
+def run_batch(task, world, starts, noise, seed, progress=None, on_row=None):
+    """Row dicts of one run per start number; on_row(row) as each run ends."""
     rows = []
     for k, number in enumerate(starts, 1):
         pose = world.start(number - 1)
@@ -103,6 +103,8 @@ def run_batch(task, world, starts, noise, seed, progress=None):
         row = {'start_cell': world.cell_at(pose.x, pose.y)}
         row.update(task.run(robot, world))
         rows.append(row)
+        if on_row:
+            on_row(row)
         if progress:
             progress('[%d/%d] start %d (cell %s): %s, %.1f s wall'
                      % (k, len(starts), number, row['start_cell'],
@@ -130,22 +132,20 @@ def main(argv=None):
         starts = parse_starts(args.starts, len(world.starts))
         if not starts:
             world.start(0)
-        out = open(args.csv, 'w', newline='') if args.csv else None
-    except MazeError as err:
+        # Written as the runs end, so an interrupted batch leaves every finished run's row.
+        out = LiveCsv(args.csv, task.columns, what='batch CSV') if args.csv else None
+    except (MazeError, OSError) as err:
         parser.error(str(err))
-    except OSError as err:
-        parser.error('cannot write %s: %s' % (args.csv, err.strerror or err))
+    on_row = (lambda row: out.write_row([row[c] for c in task.columns])) if out else None
     try:
         rows = run_batch(task, world, starts, args.noise, args.seed,
-                         progress=lambda text: print(text, file=sys.stderr, flush=True))
+                         progress=lambda text: print(text, file=sys.stderr, flush=True), on_row=on_row)
     except ValueError as err:      # a world the task cannot run in (e.g. no landmarks for Task 1)
         parser.error(str(err))
+    finally:
+        if out:
+            out.close()
     for line in format_table(task.columns, rows):
         print(line)
     print(task.totals(rows))
-    if out:
-        with out:
-            writer = csv.DictWriter(out, task.columns, extrasaction='ignore')
-            writer.writeheader()
-            writer.writerows(rows)
     return 0

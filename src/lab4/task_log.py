@@ -1,14 +1,15 @@
-"""Run output shared by the maze tasks: the cell grid as text, the per-entry CSV log, the plot.
+"""Run output shared by the maze tasks: the cell grid as text, the per-entry CSV log, the plots.
 
 `RunLog` writes a CSV with the columns a task chooses, one row per cell entry, flushed as written,
 so a run that is interrupted leaves a valid log of every entry so far. `plot_positions` draws the
 lab-report figure: the arena, the GPS path, and each entry's estimated cell centre joined to the
 GPS position at that moment (green when the estimate is the GPS cell, red when not).
 """
-import csv
 import os
 
 import numpy as np
+
+from lab4.live_csv import LiveCsv
 
 
 class TaskLogError(Exception):
@@ -26,35 +27,16 @@ def format_cell_grid(world, values, fmt='%.4f'):
     return lines
 
 
-class RunLog(object):
-    """CSV log with fixed columns; `write(row)` takes a dict (missing keys write empty)."""
+class RunLog(LiveCsv):
+    """Task run log with fixed columns; `write(row)` takes a dict (missing keys write empty, keys
+    that are not columns are ignored)."""
 
     def __init__(self, path, columns):
-        self.path, self.columns = path, list(columns)
-        try:
-            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-            self._file = open(path, 'w', newline='')
-        except OSError as err:
-            raise TaskLogError('cannot write log %s: %s' % (path, err.strerror or err))
-        self._csv = csv.DictWriter(self._file, self.columns, extrasaction='ignore')
-        self._csv.writeheader()
-        self._file.flush()
-        self.rows = 0
+        super(RunLog, self).__init__(path, columns, TaskLogError, 'log')
+        self.columns = self.header
 
     def write(self, row):
-        self._csv.writerow({k: _cell_text(v) for k, v in row.items()})
-        self._file.flush()
-        self.rows += 1
-
-    def close(self):
-        if not self._file.closed:
-            self._file.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
+        self.write_row([_cell_text(row[c]) if c in row else '' for c in self.columns])
 
 
 def _cell_text(value):
@@ -65,15 +47,32 @@ def _cell_text(value):
     return value
 
 
+def _pyplot():
+    """matplotlib.pyplot drawing off screen (Agg); imported on first use, as only plots need it."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path):
+    """Write `fig` as a PNG at `path` (folders made as needed) and free it."""
+    fig.tight_layout()
+    try:
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        fig.savefig(path, dpi=100)
+    except OSError as err:
+        raise TaskLogError('cannot write plot %s: %s' % (path, err.strerror or err))
+    finally:
+        _pyplot().close(fig)
+
+
 def plot_positions(path, world, estimates, gps, correct, title=''):
     """PNG of estimated (cell centre) versus GPS positions, one pair per entry, with the path.
 
     estimates, gps: (n, 2) x y per entry; correct: (n,) bool.
     """
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     estimates, gps = np.asarray(estimates, float).reshape(-1, 2), np.asarray(gps, float).reshape(-1, 2)
     correct = np.asarray(correct, bool).reshape(-1)
     fig, ax = plt.subplots(figsize=(6.4, 6.4))
@@ -103,14 +102,7 @@ def plot_positions(path, world, estimates, gps, correct, title=''):
     ax.set_ylabel('y (m, north)')
     ax.set_title(title)
     ax.legend(loc='upper center', bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8)
-    fig.tight_layout()
-    try:
-        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        fig.savefig(path, dpi=100)
-    except OSError as err:
-        raise TaskLogError('cannot write plot %s: %s' % (path, err.strerror or err))
-    finally:
-        plt.close(fig)
+    _save(fig, path)
 
 
 def plot_cell_series(path, times, truth, estimates, peak, entropy, candidates=None, title=''):
@@ -120,10 +112,7 @@ def plot_cell_series(path, times, truth, estimates, peak, entropy, candidates=No
     peak: (n,) probability of the best cell; entropy: (n,) bits; candidates: optional n lists of
     further cells to show faintly (e.g. the measurement-only maxima).
     """
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     times = np.asarray(times, float).reshape(-1)
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.0, 6.4), sharex=True,
                                       gridspec_kw={'height_ratios': [3, 2]})
@@ -152,11 +141,4 @@ def plot_cell_series(path, times, truth, estimates, peak, entropy, candidates=No
     twin.plot(times, entropy, '-s', markersize=3, color='tab:gray', label='entropy')
     twin.set_ylabel('entropy (bits)', color='tab:gray')
     twin.set_ylim(bottom=0.0)
-    fig.tight_layout()
-    try:
-        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        fig.savefig(path, dpi=100)
-    except OSError as err:
-        raise TaskLogError('cannot write plot %s: %s' % (path, err.strerror or err))
-    finally:
-        plt.close(fig)
+    _save(fig, path)

@@ -4,48 +4,27 @@ Header `stamp,i,j,k,x,y,theta,probability`: header stamp (s), the most likely ce
 the metric pose of the estimate (m, m, rad) and the probability of that cell. Every row is flushed
 when written, so a run stopped by Ctrl-C or a crash leaves a valid file of every step so far.
 """
-import os
+from lab4.live_csv import LiveCsv
 
 HEADER = 'stamp,i,j,k,x,y,theta,probability'
+_FORMATS = ('%.6f', '%d', '%d', '%d', '%.4f', '%.4f', '%.5f', '%.6g')
 
 
 class TrajectoryLogError(Exception):
     """The trajectory file cannot be written; the message is one line meant for the user."""
 
 
-class TrajectoryLog(object):
-    """CSV writer; use as a context manager or call close()."""
+class TrajectoryLog(LiveCsv):
+    """Trajectory CSV writer; use as a context manager or call close()."""
 
     def __init__(self, path):
-        self.path = path
-        folder = os.path.dirname(os.path.abspath(path))
-        try:
-            os.makedirs(folder, exist_ok=True)
-            self._file = open(path, 'w')
-        except OSError as err:
-            raise TrajectoryLogError('cannot write trajectory %s: %s' % (path, err.strerror or err))
-        self._file.write(HEADER + '\n')
-        self._file.flush()
-        self.rows = 0
+        super(TrajectoryLog, self).__init__(path, HEADER.split(','), TrajectoryLogError, 'trajectory')
 
     def write(self, stamp, index, pose, probability):
         """One step: `index` 1-based (i, j, k), `pose` (x, y, theta)."""
         i, j, k = index
         x, y, theta = pose
-        self._file.write('%.6f,%d,%d,%d,%.4f,%.4f,%.5f,%.6g\n'
-                         % (stamp, i, j, k, x, y, theta, probability))
-        self._file.flush()
-        self.rows += 1
-
-    def close(self):
-        if not self._file.closed:
-            self._file.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
+        self.write_row([f % v for f, v in zip(_FORMATS, (stamp, i, j, k, x, y, theta, probability))])
 
 
 def read_trajectory(path):

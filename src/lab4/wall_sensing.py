@@ -4,13 +4,14 @@ The directions are the compass's, not the robot's: the rays that point each way 
 heading, so the robot may face anywhere (even diagonally) when it reads. A few rays around each
 direction are combined by their median, which keeps one noisy or grazing ray from deciding.
 """
+import math
 from collections import namedtuple
 
 import numpy as np
 
-from lab4.cell_navigation import HEADINGS, angle_diff, lidar_ray_angles
+from lab4.cell_navigation import HEADINGS
 from lab4.maze_world import DIRECTIONS
-from lab4.robot_interface import LIDAR_RAYS
+from lab4.robot_interface import LIDAR_RAYS, lidar_rays_toward
 
 # Rays within this angle of a direction are used: at +-4 degrees a wall 0.49 m away reads 0.49 m
 # within 1.2 mm, and the rays stay inside a 1 m corridor for well over a cell.
@@ -22,12 +23,8 @@ WallObservation = namedtuple('WallObservation', 'walls distances')
 
 def direction_rays(compass_deg, half_width_deg=DEFAULT_HALF_WIDTH_DEG, n_rays=LIDAR_RAYS):
     """{direction: ray indices} of the rays within `half_width_deg` of W, N, E and S."""
-    world = np.degrees(lidar_ray_angles(n_rays)) + compass_deg
-    rays = {}
-    for d in DIRECTIONS:
-        off = angle_diff(world, HEADINGS[d])
-        rays[d] = np.flatnonzero(np.abs(off) <= half_width_deg)
-    return rays
+    return {d: lidar_rays_toward(math.radians(HEADINGS[d] - compass_deg), math.radians(half_width_deg), n_rays)
+            for d in DIRECTIONS}
 
 
 def wall_threshold(cell_size):
@@ -50,8 +47,3 @@ def observe_walls(ranges, compass_deg, cell_size, half_width_deg=DEFAULT_HALF_WI
     rays = direction_rays(compass_deg, half_width_deg, ranges.size)
     distances = np.array([np.median(ranges[rays[d]]) if rays[d].size else np.inf for d in DIRECTIONS])
     return WallObservation(distances < wall_threshold(cell_size), distances)
-
-
-def wall_string(walls):
-    """'1100'-style WNES string, as the course writes wall configurations."""
-    return ''.join('1' if w else '0' for w in walls)

@@ -17,7 +17,8 @@ TRAIL_SPACING = 0.02      # m between GPS trail points
 OVERLAY_HEIGHT = 0.005
 
 
-def _yaw(theta):
+def yaw_quaternion(theta):
+    """The rotation by `theta` (rad) about +z."""
     return Quaternion(0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2))
 
 
@@ -49,19 +50,19 @@ class MazeMarkers(object):
         for i, w in enumerate(self.world.walls):
             length = math.hypot(w.x2 - w.x1, w.y2 - w.y1) + w.width
             pose = Pose(Point((w.x1 + w.x2) / 2, (w.y1 + w.y2) / 2, WALL_HEIGHT / 2),
-                        _yaw(math.atan2(w.y2 - w.y1, w.x2 - w.x1)))
+                        yaw_quaternion(math.atan2(w.y2 - w.y1, w.x2 - w.x1)))
             markers.append(self._marker('walls', i, Marker.CUBE, pose=pose,
                                         scale=Vector3(length, max(w.width, 0.02), WALL_HEIGHT),
                                         color=ColorRGBA(0.55, 0.55, 0.6, 1.0)))
         for i, l in enumerate(self.world.landmarks):
             markers.append(self._marker('landmarks', i, Marker.CYLINDER,
-                                        pose=Pose(Point(l.x, l.y, l.height / 2), _yaw(0.0)),
+                                        pose=Pose(Point(l.x, l.y, l.height / 2), yaw_quaternion(0.0)),
                                         scale=Vector3(2 * l.radius, 2 * l.radius, l.height),
                                         color=ColorRGBA(l.color[0], l.color[1], l.color[2], 1.0)))
         for c in range(1, self.world.n_cells + 1):
             x, y = self.world.cell_center(c)
             markers.append(self._marker('cell_numbers', c, Marker.TEXT_VIEW_FACING,
-                                        pose=Pose(Point(x - 0.35, y + 0.35, 0.05), _yaw(0.0)),
+                                        pose=Pose(Point(x - 0.35, y + 0.35, 0.05), yaw_quaternion(0.0)),
                                         scale=Vector3(0, 0, 0.15), color=ColorRGBA(0.8, 0.8, 0.8, 1.0),
                                         text=str(c)))
         self.pub_world.publish(MarkerArray(markers))
@@ -77,11 +78,12 @@ class MazeMarkers(object):
     def publish_dynamic(self, pose, stamp):
         if self.pub_robot.get_num_connections() == 0:
             return
-        body = self._marker('robot', 0, Marker.CYLINDER, stamp, pose=Pose(Point(pose.x, pose.y, 0.05), _yaw(0.0)),
+        body = self._marker('robot', 0, Marker.CYLINDER, stamp,
+                            pose=Pose(Point(pose.x, pose.y, 0.05), yaw_quaternion(0.0)),
                             scale=Vector3(2 * ROBOT_RADIUS, 2 * ROBOT_RADIUS, 0.1),
                             color=ColorRGBA(0.2, 0.2, 0.25, 0.9))
         heading = self._marker('robot', 1, Marker.ARROW, stamp,
-                               pose=Pose(Point(pose.x, pose.y, 0.12), _yaw(pose.theta)),
+                               pose=Pose(Point(pose.x, pose.y, 0.12), yaw_quaternion(pose.theta)),
                                scale=Vector3(0.3, 0.05, 0.05), color=ColorRGBA(1.0, 0.4, 0.0, 1.0))
         markers = [body, heading]
         if len(self.trail) > 1:
@@ -105,12 +107,12 @@ class MazeMarkers(object):
             tiles.points.append(Point(x, y, OVERLAY_HEIGHT / 2))
             tiles.colors.append(probability_colour(p / top))
             texts.append(self._marker('cell_values', c, Marker.TEXT_VIEW_FACING,
-                                      pose=Pose(Point(x, y - 0.3, 0.1), _yaw(0.0)), scale=Vector3(0, 0, 0.14),
+                                      pose=Pose(Point(x, y - 0.3, 0.1), yaw_quaternion(0.0)), scale=Vector3(0, 0, 0.14),
                                       color=ColorRGBA(1.0, 1.0, 0.3, 1.0) if c in best else ColorRGBA(1, 1, 1, 0.9),
                                       text='%.3f' % p))
         label = self._marker('cell_values', 0, Marker.TEXT_VIEW_FACING,
                              pose=Pose(Point(0.5 * (self.world.x_min + self.world.x_max), self.world.y_max + 0.35, 0.1),
-                                       _yaw(0.0)),
+                                       yaw_quaternion(0.0)),
                              scale=Vector3(0, 0, 0.2), color=ColorRGBA(1, 1, 1, 1),
                              text='%s  best: %s' % (msg.label, ' '.join(str(c) for c in msg.best_cells)))
         self.pub_cells.publish(MarkerArray([tiles, label] + texts))

@@ -28,7 +28,7 @@ from lab4.maze_sim import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_
                            MazeSimulation)
 from lab4.maze_world import MazeError, load_world, resolve_start
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
-from lab4.nodes.maze_markers import MazeMarkers
+from lab4.nodes.maze_markers import MazeMarkers, yaw_quaternion
 from lab4.srv import Step, StepResponse
 
 WHEEL_JOINTS = ['front_left_wheel', 'front_right_wheel', 'rear_left_wheel', 'rear_right_wheel']
@@ -203,7 +203,7 @@ class MazeSimNode(object):
         t = TransformStamped()
         t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, self.frame, self.robot_frame
         t.transform.translation.x, t.transform.translation.y = self.sim.x, self.sim.y
-        t.transform.rotation.z, t.transform.rotation.w = np.sin(self.sim.theta / 2), np.cos(self.sim.theta / 2)
+        t.transform.rotation = yaw_quaternion(self.sim.theta)
         self.tf.sendTransform(t)
 
     def _display(self):
