@@ -9,8 +9,11 @@ from lab4.robot_interface import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
 
 
 def clamp_wheel_velocity(velocity, limit=MAX_MOTOR_VELOCITY):
-    """(velocity clamped to +-limit, whether it had to be clamped)."""
-    clamped = max(-limit, min(limit, float(velocity)))
+    """(velocity clamped to +-limit, whether it had to be changed); NaN is no command: 0."""
+    velocity = float(velocity)
+    if math.isnan(velocity):
+        return 0.0, True
+    clamped = max(-limit, min(limit, velocity))
     return clamped, clamped != velocity
 
 
