@@ -49,8 +49,9 @@ odom_topic: /odom
 tag_topic: /tag_detections
 # Console progress line (starting with '#') every this many percent of the bag; 0 = none.
 progress_percent: 10
-# Seconds to wait before the first step (lets late subscribers connect).
-start_delay: 0.0
+# Before the first step, wait (at most 30 s) until this many nodes subscribe to `estimate`:
+# a test or recorder that must see every step sets it; 0 = start at once.
+wait_for_subscribers: 0
 
 # rviz display (README "Watching it in rviz / plots"). Throttles, in seconds of bag time (a
 # real-time replay) and of wall time (a flat-out run): the pose, tf and detection rays at most

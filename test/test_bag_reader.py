@@ -1,8 +1,12 @@
 import math
+import os
 
 import pytest
 
 from lab4.bag_reader import BagError, OdomEvent, TagEvent, read_bag, yaw_from_quaternion
+from lab4.localize_settings import PKG_DIR
+
+SYNTHETIC_BAG = os.path.join(PKG_DIR, 'data', 'synthetic.bag')
 
 
 @pytest.fixture(scope='module')
@@ -72,3 +76,38 @@ def test_not_a_bag(tmp_path):
 def test_wrong_topic(lab4_bag):
     with pytest.raises(BagError, match='no topic /odometry'):
         read_bag(lab4_bag, odom_topic='/odometry')
+
+
+def _corrupt(src, dst):
+    """Copy the bag at `src` to `dst` with NaN in the 3rd odometry message's x and inf in the
+    first detection of the first array that holds two or more."""
+    import rosbag
+    odom_seen, tag_done = 0, False
+    with rosbag.Bag(src) as bag_in, rosbag.Bag(dst, 'w') as bag_out:
+        for topic, msg, t, header in bag_in.read_messages(return_connection_header=True):
+            if topic == '/odom':
+                odom_seen += 1
+                if odom_seen == 3:
+                    msg.pose.pose.position.x = float('nan')
+            elif len(msg.detections) >= 2 and not tag_done:
+                msg.detections[0].pose.pose.position.z = float('inf')
+                tag_done = True
+            bag_out.write(topic, msg, t, connection_header=header)
+
+
+def test_non_finite_values_are_skipped_and_counted(tmp_path):
+    clean = read_bag(SYNTHETIC_BAG)
+    bad = str(tmp_path / 'nonfinite.bag')
+    _corrupt(SYNTHETIC_BAG, bad)
+    stream = read_bag(bad)
+    assert clean.counts['nonfinite'] == 0
+    assert stream.counts['nonfinite'] == 2
+    assert stream.counts['odom'] == clean.counts['odom']          # read, then skipped
+    odom = lambda s: [e for e in s.events if isinstance(e, OdomEvent)]
+    assert len(odom(stream)) == len(odom(clean)) - 1
+    assert stream.counts['detections'] == clean.counts['detections'] - 1
+    assert stream.counts['tag_events'] == clean.counts['tag_events']
+    assert all(math.isfinite(v) for e in stream.events
+               for v in ((e.stamp, e.x, e.y, e.yaw) if isinstance(e, OdomEvent)
+                         else [e.stamp] + [c for tag in e.tags for c in tag]))
+    assert '2 non-finite values skipped' in stream.summary()

@@ -22,3 +22,12 @@ def test_benchmark_bad_input(tmp_path, capsys):
     assert main(['--bag', str(tmp_path / 'none.bag'),
                  '--tags', os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv')]) == 2
     assert capsys.readouterr().err.startswith('error: bag not found')
+
+
+def test_benchmark_rejects_a_zero_resolution(capsys):
+    data = os.path.join(PKG_DIR, 'data')
+    for flags, message in ((['--heading-bins', '0'], 'error: heading bins must be a positive'),
+                           (['--cell', '0'], 'error: grid cell size must be positive')):
+        assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                     '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags) == 2
+        assert capsys.readouterr().err.startswith(message)

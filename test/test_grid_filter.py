@@ -8,6 +8,7 @@ from lab4.bag_reader import read_bag
 from lab4.grid import Grid, GridError
 from lab4.grid_filter import GridFilter, Residuals
 from lab4.tag_map import load_tags
+from lab4.trajectory_score import TRUTH_COLUMNS, position_error, read_columns
 
 PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TAGS = {1: (3.0, 2.0, 0.3), 2: (1.0, 5.0, 0.3), 3: (6.0, 6.0, 0.3)}
@@ -165,12 +166,13 @@ def test_synthetic_bag_tracks_the_truth():
     if not (os.path.exists(bag) and os.path.exists(truth_csv)):
         pytest.skip('no synthetic bag in data/')
     tags = load_tags(os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv'))
-    truth = np.genfromtxt(truth_csv, delimiter=',', names=True)
-    f = GridFilter(Grid(), tags)
-    errors = []
-    for step in f.run(read_bag(bag).events):
-        x = np.interp(step.stamp, truth['stamp'], truth['x'])
-        y = np.interp(step.stamp, truth['stamp'], truth['y'])
-        errors.append(math.hypot(step.pose[0] - x, step.pose[1] - y))
-    assert np.median(errors) < 0.1
-    assert np.percentile(errors, 95) < 0.4
+    truth = read_columns(truth_csv, TRUTH_COLUMNS)
+    steps = list(GridFilter(Grid(), tags).run(read_bag(bag).events))
+    estimate = {'stamp': np.array([s.stamp for s in steps]),
+                'x': np.array([s.pose[0] for s in steps]),
+                'y': np.array([s.pose[1] for s in steps])}
+    inside, errors, _ = position_error(estimate, truth)
+    assert inside.all()
+    # Issue 4's bounds (the rostest asserts them again on the node's published estimates).
+    assert np.median(errors) <= 0.10
+    assert np.percentile(errors, 95) <= 0.25

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from lab4.tag_map import load_tags
-from lab4.trajectory_plot import main, plot_run_files, png_path, position_error
+from lab4.trajectory_plot import main, plot_run_files, png_path
 from lab4.trajectory_score import TRUTH_COLUMNS, read_columns
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'data')
@@ -55,15 +55,6 @@ def test_truth_adds_the_error_panel(tmp_path):
     with_truth = matplotlib.image.imread(
         plot_run_files(csv_path, truth_path=TRUTH, out_png=str(tmp_path / 'b.png')))
     assert with_truth.shape[0] > without.shape[0]
-
-
-def test_position_error_is_the_offset():
-    truth = read_columns(TRUTH, TRUTH_COLUMNS)
-    estimate = dict(truth, x=truth['x'] + 0.3)
-    estimate['stamp'] = truth['stamp'] + np.where(np.arange(len(truth['stamp'])) < 5, -1e3, 0.0)
-    inside, error = position_error(estimate, truth)
-    assert inside.sum() == len(truth['stamp']) - 5
-    assert np.allclose(error, 0.3, atol=1e-6)
 
 
 def test_command_draws_odometry_from_the_bag(tmp_path, capsys):

@@ -122,3 +122,13 @@ def test_no_overlapping_stamps(files, tmp_path, capsys):
 def test_not_a_bag_for_odometry(files, capsys):
     assert ts.main(list(files) + ['--odometry', files[1]]) == 2
     assert 'cannot read' in _error_line(capsys)
+
+
+def test_position_error_is_the_offset():
+    truth = ts.read_columns(synthetic_bag.DATA_DIR + '/synthetic_truth.csv', ts.TRUTH_COLUMNS)
+    estimate = dict(truth, x=truth['x'] + 0.3)
+    estimate['stamp'] = truth['stamp'] + np.where(np.arange(len(truth['stamp'])) < 5, -1e3, 0.0)
+    inside, error, (x, y, _) = ts.position_error(estimate, truth)
+    assert inside.sum() == len(truth['stamp']) - 5
+    assert np.allclose(error, 0.3, atol=1e-6)
+    assert np.allclose(x, truth['x'][5:]) and np.allclose(y, truth['y'][5:])

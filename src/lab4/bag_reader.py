@@ -1,7 +1,8 @@
 """Read a lab4-style bag into one stream of odometry and tag events ordered by header stamp.
 
-AprilTag arrays are recorded about 0.28 s after the image they come from, so bag receive time
-would put detections after odometry that is newer than them; the header stamps are the truth.
+AprilTag arrays are recorded 0.16-0.34 s (median 0.23 s) after the image they come from, so bag
+receive time would put detections after odometry that is newer than them; the header stamps are
+the truth.
 """
 import math
 import os

@@ -79,8 +79,9 @@ def main(argv=None):
     if args.cell is None and args.heading_bins is None:
         resolutions = [(defaults['cell'], defaults['heading_bins']), FINE]
     else:
-        resolutions = [(args.cell or defaults['cell'],
-                        args.heading_bins or defaults['heading_bins'])]
+        # `is None`, not `or`: an explicit 0 is bad input for Grid to reject, not "the default".
+        pick = lambda given, name: defaults[name] if given is None else given
+        resolutions = [(pick(args.cell, 'cell'), pick(args.heading_bins, 'heading_bins'))]
     try:
         tags = load_tags(args.tags)
         started = time.perf_counter()

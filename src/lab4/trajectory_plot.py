@@ -11,17 +11,8 @@ import sys
 
 import numpy as np
 
-from lab4.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError, pose_at,
+from lab4.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError, position_error,
                                    read_columns)
-
-
-def position_error(estimate, truth):
-    """(mask of the estimates within the truth's time span, their distance in m to the truth
-    interpolated at their stamps)."""
-    stamps = estimate['stamp']
-    inside = (stamps >= truth['stamp'][0]) & (stamps <= truth['stamp'][-1])
-    x, y, _ = pose_at(truth, stamps[inside])
-    return inside, np.hypot(estimate['x'][inside] - x, estimate['y'][inside] - y)
 
 
 def plot_trajectory(out_png, estimate, tags=None, odometry=None, truth=None, extent=None,
@@ -102,7 +93,7 @@ def plot_trajectory(out_png, estimate, tags=None, odometry=None, truth=None, ext
     axp.grid(True, linewidth=0.4, alpha=0.5)
     axp.set_title('probability of the most likely cell', fontsize=10)
     if truth is not None:
-        inside, error = position_error(estimate, truth)
+        inside, error, _ = position_error(estimate, truth)
         axe = fig.add_subplot(grid[3], sharex=axp)
         axe.plot(elapsed[inside], error, color='black', linewidth=1.0)
         axe.set_ylabel('error (m)')

@@ -70,19 +70,26 @@ def pose_at(track, stamps):
 Errors = namedtuple('Errors', 'inside position heading_deg near')
 
 
+def position_error(estimate, truth):
+    """(mask of the estimates within the truth's time span, their distance in m to the truth
+    interpolated at their stamps, that truth pose (x, y, theta))."""
+    stamps = estimate['stamp']
+    inside = (stamps >= truth['stamp'][0]) & (stamps <= truth['stamp'][-1])
+    x, y, theta = pose_at(truth, stamps[inside])
+    return inside, np.hypot(estimate['x'][inside] - x, estimate['y'][inside] - y), (x, y, theta)
+
+
 def errors(estimate, truth, grid):
     """Per-step errors of `estimate` (ESTIMATE_COLUMNS) against `truth` (TRUTH_COLUMNS) on `grid`.
 
     Only the steps within the truth's time span (mask `inside`) are compared: position error (m),
     absolute heading error (degrees), and whether the cell is the true one or a neighbour.
     """
-    stamps = estimate['stamp']
-    inside = (stamps >= truth['stamp'][0]) & (stamps <= truth['stamp'][-1])
+    inside, position, (x, y, theta) = position_error(estimate, truth)
     if not inside.any():
+        stamps = estimate['stamp']
         raise ScoreError('no estimate stamp (%.3f..%.3f) falls within the truth stamps (%.3f..%.3f)'
                          % (stamps[0], stamps[-1], truth['stamp'][0], truth['stamp'][-1]))
-    x, y, theta = pose_at(truth, stamps[inside])
-    position = np.hypot(estimate['x'][inside] - x, estimate['y'][inside] - y)
     heading = np.degrees(np.abs(wrap(estimate['theta'][inside] - theta)))
     ti, tj, _ = grid.clipped_index(x, y, theta)
     near = ((np.abs(estimate['i'][inside] - 1 - ti) <= 1)

@@ -38,16 +38,23 @@ class Recorder(object):
     def __init__(self):
         self.msgs = {name: [] for name in ('tags', 'belief', 'estimate_path', 'odometry_path',
                                            'pose', 'rays', 'printed')}
-        for name, topic, kind in (('tags', 'tag_markers', MarkerArray),
-                                  ('belief', 'belief', OccupancyGrid),
-                                  ('estimate_path', 'estimate_path', Path),
-                                  ('odometry_path', 'odometry_path', Path),
-                                  ('pose', 'estimate_pose', PoseStamped),
-                                  ('rays', 'detection_rays', Marker),
-                                  ('printed', ESTIMATE_TOPIC, PoseEstimate)):
-            rospy.Subscriber(topic, kind, self.msgs[name].append, queue_size=None)
         self.tf_buffer = tf2_ros.Buffer(rospy.Duration(600.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        display = [rospy.Subscriber(topic, kind, self.msgs[name].append, queue_size=None)
+                   for name, topic, kind in (('tags', 'tag_markers', MarkerArray),
+                                             ('belief', 'belief', OccupancyGrid),
+                                             ('estimate_path', 'estimate_path', Path),
+                                             ('odometry_path', 'odometry_path', Path),
+                                             ('pose', 'estimate_pose', PoseStamped),
+                                             ('rays', 'detection_rays', Marker))]
+        # The node starts its run when `estimate` has a subscriber (wait_for_subscribers): take
+        # that one last, once every display topic is connected, so no topic misses the start.
+        deadline = rospy.get_time() + 30.0
+        while (any(s.get_num_connections() == 0 for s in display)
+               and rospy.get_time() < deadline and not rospy.is_shutdown()):
+            rospy.sleep(0.05)
+        rospy.Subscriber(ESTIMATE_TOPIC, PoseEstimate, self.msgs['printed'].append,
+                         queue_size=None)
 
     def wait_for_end(self, quiet=2.0, limit=60.0):
         """Until the estimate stops changing for `quiet` s (the bag is done), at most `limit` s."""

@@ -5,8 +5,8 @@ Two runs, both listened to from their first step: `known` (known start pose) and
 (initial_pose unknown). Known start: median position error <= 0.10 m and 95th percentile
 <= 0.25 m over every published estimate, and odometry alone clearly worse (it misses both bounds
 by a factor of 3 or more). Global mode: within 0.25 m of the truth within the first 10 s, and
-from then on held there: the same bounds over the steps after convergence, and the last
-estimate within 0.25 m.
+from then on held there: every later step within 0.25 m, and the known-start median and p95
+bounds over those steps.
 """
 import unittest
 
@@ -109,7 +109,8 @@ class TestLocalizeSynthetic(unittest.TestCase):
                              figures)
         self.assertLessEqual(np.median(after), MEDIAN_BOUND, figures)
         self.assertLessEqual(np.percentile(after, 95), P95_BOUND, figures)
-        self.assertLessEqual(position[-1], CONVERGED, figures)
+        # "Stays there", literally: no step after convergence is farther than 0.25 m.
+        self.assertLessEqual(after.max(), CONVERGED, figures)
 
 
 if __name__ == '__main__':

@@ -21,6 +21,8 @@ from lab4.trajectory_log import TrajectoryLog, TrajectoryLogError
 
 INPUT_ERRORS = (BagError, TagMapError, GridError, SettingsError, TrajectoryLogError, ValueError)
 REQUIRED = ('bag', 'tags', 'output')
+# Longest wait for `wait_for_subscribers` before the run starts anyway.
+WAIT_LIMIT = 30.0
 
 
 def say(line):
@@ -49,7 +51,6 @@ class GridLocalizationNode(object):
         initial = p.get('initial_pose', 'known')
         say('# grid_localization: %sbag %s, tags %s, initial pose %s, output %s'
             % ('%s; ' % note if note else '', bag, tags_path, initial, p['output']))
-        rospy.sleep(float(p.get('start_delay', 0.0)))
         started = time.time()
         try:
             stream = read_bag(bag, p['odom_topic'], p['tag_topic'])
@@ -65,16 +66,31 @@ class GridLocalizationNode(object):
         display = LocalizationDisplay(grid, tags)
         display.publish_static()
         residuals = Residuals(tags)
+        waited = self._wait_for_subscribers(int(p.get('wait_for_subscribers', 0)))
         with log:
             interrupted = self._loop(stream, localizer, log, display, residuals,
                                      float(p.get('rate', 0.0)))
         plot = display.finish(p['output'])
         say('# trajectory %s%s' % (p['output'], ', plot %s' % plot if plot else ''))
-        say(summary_line(localizer.counts, residuals.summary(), time.time() - started, interrupted))
+        say(summary_line(localizer.counts, residuals.summary(), time.time() - started - waited,
+                         interrupted))
         if p.get('linger', False) and not rospy.is_shutdown():
             say('# done; still publishing for rviz (Ctrl-C to quit)')
             rospy.spin()
         return 0
+
+    def _wait_for_subscribers(self, count):
+        """Until `count` nodes subscribe to `estimate` (a checker that must see every step, or a
+        recorder); the seconds waited. After WAIT_LIMIT s the run starts anyway, with a warning."""
+        started = time.time()
+        while (count > 0 and self.pub.get_num_connections() < count
+               and not rospy.is_shutdown()):
+            if time.time() - started > WAIT_LIMIT:
+                self._warn('%d of %d subscribers to estimate after %.0f s; starting anyway'
+                           % (self.pub.get_num_connections(), count, WAIT_LIMIT))
+                break
+            time.sleep(0.02)
+        return time.time() - started
 
     def _warn(self, message):
         say('# warning: %s' % message)

@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""rostest: SIGINT (Ctrl-C) to grid_localization mid-bag leaves a valid trajectory CSV of every
+step so far, the steps it published."""
+import os
+import signal
+import unittest
+
+import rosnode
+import rospy
+import rostest
+import rosgraph
+from xmlrpc.client import ServerProxy
+
+from lab4.msg import PoseEstimate
+from lab4.trajectory_log import read_trajectory
+
+NODE = '/grid_localization'
+STEPS_BEFORE_INTERRUPT = 30
+
+
+def _node_pid(name):
+    uri = rosnode.get_api_uri(rosgraph.Master(rospy.get_name()), name)
+    code, _, pid = ServerProxy(uri).getPid(rospy.get_name())
+    assert code == 1, 'no pid from %s' % name
+    return pid
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+class TestLocalizeInterrupt(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        cls.msgs = []
+        rospy.Subscriber('estimate', PoseEstimate, cls.msgs.append, queue_size=None)
+        deadline = rospy.get_time() + 40.0
+        while len(cls.msgs) < STEPS_BEFORE_INTERRUPT and rospy.get_time() < deadline:
+            rospy.sleep(0.05)
+        pid = _node_pid(NODE)
+        os.kill(pid, signal.SIGINT)
+        deadline = rospy.get_time() + 20.0
+        while _alive(pid) and rospy.get_time() < deadline:
+            rospy.sleep(0.05)
+        cls.exited = not _alive(pid)
+        cls.output = rospy.get_param('~output')
+
+    @classmethod
+    def tearDownClass(cls):
+        for path in (cls.output, os.path.splitext(cls.output)[0] + '.png'):
+            if os.path.exists(path):
+                os.remove(path)
+
+    def test_csv_holds_every_step_so_far(self):
+        self.assertTrue(self.exited, 'grid_localization still runs 20 s after SIGINT')
+        self.assertGreaterEqual(len(self.msgs), STEPS_BEFORE_INTERRUPT)
+        rows = read_trajectory(self.output)
+        # Interrupted mid-bag (the synthetic bag has 685 steps), every step written: the row
+        # of each published step, plus at most the one in hand when the signal came.
+        self.assertLess(len(rows), 685)
+        self.assertIn(len(rows) - len(self.msgs), (0, 1))
+        for row, m in zip(rows, self.msgs):
+            self.assertEqual((row['i'], row['j'], row['k']), (m.i, m.j, m.k))
+            self.assertAlmostEqual(row['stamp'], m.header.stamp.to_sec(), places=3)
+
+
+if __name__ == '__main__':
+    rospy.init_node('check_localize_interrupt')
+    rostest.rosrun('lab4', 'localize_interrupt_csv', TestLocalizeInterrupt)
