@@ -24,3 +24,16 @@ def course_data():
 @pytest.fixture(scope='session')
 def lab4_bag(course_data):
     return os.path.join(course_data, 'lab4.bag')
+
+
+@pytest.fixture(scope='session')
+def lying_gps():
+    """A SimRobot type whose GPS is 7 m off: a maze controller that steered or localized by the GPS
+    would do something else with it (test_task1, test_task2)."""
+    from lab4.sim_robot import SimRobot
+
+    class LyingGps(SimRobot):
+        def get_gps(self):
+            x, y, z = super(LyingGps, self).get_gps()
+            return x + 7.0, y - 3.0, z
+    return LyingGps

@@ -40,3 +40,18 @@ def test_on_failure_only(capfd):
     assert status == 1
     assert err.splitlines() == ['error: no cell 99']              # forwarded as it came
     assert out.splitlines() == ['fine', 'x', 'error: no cell 99']  # nothing after 'fine'; the error repeated last
+
+
+def test_error_line_comes_after_a_stopped_controllers_line(capfd):
+    # The simulator fails first; roslaunch then stops the controller, whose waiter starts later
+    # but must still print before the simulator's error line.
+    launcher = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(0.3)'])
+    _, sim_waiter = run([sys.executable, '-c', 'import sys; sys.exit("error: no start positions")'],
+                        launcher.pid, on_failure_only=True)
+    _, controller_waiter = run([sys.executable, '-c', 'import sys; sys.exit(1)'], launcher.pid)
+    launcher.wait()
+    sim_waiter.wait(timeout=10)
+    controller_waiter.wait(timeout=10)
+    out = capfd.readouterr().out.splitlines()
+    assert out[-2].startswith('task not finished: controller exited with status 1')
+    assert out[-1] == 'error: no start positions'

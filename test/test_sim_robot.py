@@ -29,10 +29,31 @@ def test_fairis_calls_drive_the_simulation():
 
 def test_webots_style_camera():
     robot = SimRobot.from_world('task1', start='cell:13')
-    robot.teleport_robot(0.0, 0.0, math.pi / 4)
+    robot.teleport_robot(0.0, 0.0, theta=math.pi / 4)
     objects = robot.rgb_camera.getRecognitionObjects()
     assert [o.getColors() for o in objects] == [[1.0, 0.0, 0.0]]
     assert robot.rgb_camera.getRecognitionNumberOfObjects() == 1
+
+
+def test_a_fairis_controller_runs_unchanged():
+    # Lines as a FAIRIS Lab 4 controller writes them (MyRobot calls, the supervisor's step).
+    robot = SimRobot.from_world('task1', seed=4)
+    robot.move_to_start()
+    start = robot.sim.pose
+    assert start in robot.sim.world.starts
+    robot.go_forward(30.0)                        # clamped to 26 rad/s
+    steps = 0
+    while steps < 10 and robot.experiment_supervisor.step(robot.timestep) != -1:
+        steps += 1
+    robot.stop()
+    assert robot.experiment_supervisor.getTime() == pytest.approx(0.32)
+    assert robot.get_encoder_readings() == pytest.approx([26 * 0.32] * 4)
+    values = robot.compass.getValues()
+    assert math.degrees(math.atan2(values[0], values[1])) == pytest.approx(90.0)   # FAIRIS's bearing formula
+    robot.move_to_start(12)
+    assert robot.sim.pose == robot.sim.world.starts[12]
+    robot.teleport_robot(1.0, -1.0, theta=0.0)
+    assert robot.get_compass_reading() == 0 and robot.get_gps()[:2] == pytest.approx((1.02, -1.0))
 
 
 def test_step_returns_minus_one_when_the_simulation_ends():

@@ -5,7 +5,8 @@ import pytest
 from lab4.maze_sim import MazeSimulation
 from lab4.maze_world import Wall, World, load_world
 from lab4.sim_robot import SimRobot
-from lab4.task1 import (LOG_COLUMNS, Task1Controller, Task1Report, Task1Settings, format_entry,
+from lab4.task_log import TaskReport
+from lab4.task1 import (LOG_COLUMNS, Task1Controller, Task1Settings, format_entry,
                         landmark_names, log_row)
 
 
@@ -14,7 +15,7 @@ def task1():
     return load_world('task1')
 
 
-class Collect(Task1Report):
+class Collect(TaskReport):
     def __init__(self):
         self.lines, self.entries, self.finished = [], [], None
 
@@ -56,17 +57,9 @@ def test_noisy_run_with_lidar_distances(task1):
     assert all(e.best_cells == [e.gps_cell] for e in result.entries)
 
 
-class LyingGps(SimRobot):
-    """A GPS 7 m off: a controller that steered or localized by it would do something else."""
-
-    def get_gps(self):
-        x, y, z = super(LyingGps, self).get_gps()
-        return x + 7.0, y - 3.0, z
-
-
-def test_gps_is_never_used_for_control(task1):
+def test_gps_is_never_used_for_control(task1, lying_gps):
     honest, _ = run(task1, 19)
-    lied, _ = run(task1, 19, robot_type=LyingGps)
+    lied, _ = run(task1, 19, robot_type=lying_gps)
     assert [e.best_cell for e in lied.entries] == [e.best_cell for e in honest.entries]
     assert lied.sim_time == honest.sim_time
     assert lied.covered_cells == 0      # the reported GPS cell is outside the arena every time

@@ -4,11 +4,12 @@ import pytest
 from lab4.cell_navigation import BlockedMove
 from lab4.maze_world import World, load_world, parse_fairis_xml
 from lab4.sim_robot import SimRobot
-from lab4.task2 import (BATCH_COLUMNS, LOG_COLUMNS, Task2Controller, Task2Report, Task2Settings,
+from lab4.task_log import TaskReport
+from lab4.task2 import (BATCH_COLUMNS, LOG_COLUMNS, Task2Controller, Task2Settings,
                         converged_entry, evaluate, log_row, plot_run, reachable_cells)
 
 
-class Collect(Task2Report):
+class Collect(TaskReport):
     def __init__(self):
         self.lines, self.entries = [], []
 
@@ -71,6 +72,17 @@ def test_every_entry_prints_both_grids_and_the_maxima():
     first = result.entries[0]
     assert 'measurement maxima (14): 2 3 4 8 9 12 13 14 17 18 19 22 23 24' in text   # 22 is a 0101 corridor
     assert first.measurement.sum() == pytest.approx(1.0)
+
+
+def test_gps_is_never_used_for_control(lying_gps):
+    honest = SimRobot.from_world('task2', start='cell:9')
+    lied = lying_gps.from_world('task2', start='cell:9')
+    a = Task2Controller(honest, honest.sim.world).run()
+    b = Task2Controller(lied, lied.sim.world).run()
+    assert [e.gps_cell for e in b.entries] == [None] * len(b.entries)     # outside the arena every time
+    assert [(e.moved, e.relative_cell, list(e.walls), e.posterior_best) for e in b.entries] == \
+        [(e.moved, e.relative_cell, list(e.walls), e.posterior_best) for e in a.entries]
+    assert b.sim_time == a.sim_time and b.entries[-1].posterior.tolist() == a.entries[-1].posterior.tolist()
 
 
 def test_noisy_profile_run_is_collision_free_and_seeded():

@@ -8,7 +8,7 @@ from lab4.wall_sensing import direction_rays, observe_walls, wall_threshold
 
 
 def read_at(robot, x, y, theta):
-    robot.teleport_robot(x, y, theta)
+    robot.teleport_robot(x, y, theta=theta)
     robot.step()
     return observe_walls(robot.get_lidar_range_image(), robot.get_compass_reading(), 1.0)
 

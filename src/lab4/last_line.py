@@ -8,7 +8,9 @@ wrapper's parent) to exit and then prints the controller's last line again, or a
 controller failed. The wrapper itself exits with the controller's status.
 
 The simulator runs under it too, with --on-failure-only: when it stops on bad input (exit status
-> 0) its `error: ...` line becomes the launch's last line; otherwise it adds nothing.
+> 0) its `error: ...` line becomes the launch's last line; otherwise it adds nothing. That line
+waits a little longer after roslaunch than a controller's, because roslaunch then stops the
+controller too, and the controller's "not finished" line must not end up after the cause.
 (roslaunch's own exit status is 0 whatever its nodes do; only the line can tell.)
 """
 import os
@@ -19,7 +21,7 @@ import threading
 
 _WAITER = '''
 import os, sys, time
-pid, text = int(sys.argv[1]), sys.argv[2]
+pid, text, settle = int(sys.argv[1]), sys.argv[2], float(sys.argv[3])
 deadline = time.time() + 60
 while time.time() < deadline:
     try:
@@ -27,8 +29,10 @@ while time.time() < deadline:
     except OSError:
         break
     time.sleep(0.05)
+time.sleep(settle)
 sys.stdout.write(text + "\\n")
 '''
+ERROR_SETTLE = 0.5      # s: extra wait of an --on-failure-only line, so it is printed last
 
 
 def closing_line(status, last_line, error_line=''):
@@ -72,7 +76,8 @@ def run(argv, launcher_pid, on_failure_only=False):
     if on_failure_only and not status > 0:      # a clean exit, or stopped by roslaunch's signal
         return status, None
     waiter = subprocess.Popen([sys.executable, '-c', _WAITER, str(launcher_pid),
-                               closing_line(status, seen['last'], seen['error'])], start_new_session=True)
+                               closing_line(status, seen['last'], seen['error']),
+                               str(ERROR_SETTLE if on_failure_only else 0.0)], start_new_session=True)
     return status, waiter
 
 

@@ -1,8 +1,9 @@
 """The FAIRIS-like robot interface every maze controller is written against.
 
 Two implementations stand behind it: an in-process one over the pure simulator (fast, for batch runs
-and unit tests) and one over the simulator node's ROS topics. A Webots/FAIRIS controller ports by
-replacing `robot.step(robot.timestep)` loops and sensor calls one for one.
+and unit tests) and one over the simulator node's ROS topics. A FAIRIS controller keeps its calls:
+the MyRobot names below, `robot.experiment_supervisor.step(robot.timestep)` and `.getTime()`, and
+the Webots device handles `robot.rgb_camera`, `robot.lidar`, `robot.compass`.
 """
 import abc
 import math
@@ -64,6 +65,13 @@ class RecognizedObject(namedtuple('RecognizedObject',
         return list(self.colors)
 
 
+class WebotsDevice(object):
+    """A Webots device handle whose getters forward to the robot."""
+
+    def __init__(self, **getters):
+        self.__dict__.update(getters)
+
+
 class FairisRobot(abc.ABC):
     """FAIRIS-like calls; sensors read the state after the last completed `step`."""
 
@@ -71,6 +79,26 @@ class FairisRobot(abc.ABC):
     wheel_radius = WHEEL_RADIUS
     axle_length = AXLE_LENGTH
     max_motor_velocity = MAX_MOTOR_VELOCITY
+
+    @property
+    def experiment_supervisor(self):
+        """FAIRIS controllers step and read the time through the Webots supervisor."""
+        return WebotsDevice(step=self.step, getTime=self.get_time)
+
+    @property
+    def rgb_camera(self):
+        return WebotsDevice(getRecognitionObjects=self.get_recognition_objects,
+                            getRecognitionNumberOfObjects=lambda: len(self.get_recognition_objects()))
+
+    @property
+    def lidar(self):
+        return WebotsDevice(getRangeImage=lambda: list(self.get_lidar_range_image()))
+
+    @property
+    def compass(self):
+        # Webots' compass points north in the robot frame; FAIRIS turns it into the heading.
+        heading = math.radians(self.get_compass_reading())
+        return WebotsDevice(getValues=lambda: [math.sin(heading), math.cos(heading), 0.0])
 
     @abc.abstractmethod
     def set_left_motors_velocity(self, velocity):
@@ -83,6 +111,11 @@ class FairisRobot(abc.ABC):
     def stop(self):
         self.set_left_motors_velocity(0.0)
         self.set_right_motors_velocity(0.0)
+
+    def go_forward(self, velocity=1.0):
+        """All wheels at `velocity` rad/s (clamped)."""
+        self.set_left_motors_velocity(velocity)
+        self.set_right_motors_velocity(velocity)
 
     @abc.abstractmethod
     def step(self, timestep=TIMESTEP_MS):

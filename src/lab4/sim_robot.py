@@ -4,10 +4,10 @@
     while robot.step(robot.timestep) != -1:
         ...
 
-Also offers Webots-style device access for ported controllers (`robot.rgb_camera.
-getRecognitionObjects()`, `robot.lidar.getRangeImage()`) and FAIRIS's start and teleport helpers.
+Also offers FAIRIS's start and teleport helpers (`move_to_start`, `teleport_robot`).
 """
 import logging
+import math
 
 import numpy as np
 
@@ -18,21 +18,10 @@ from lab4.robot_interface import TIMESTEP_MS, FairisRobot
 log = logging.getLogger(__name__)
 
 
-class _Device(object):
-    """A Webots device handle whose getters forward to the robot."""
-
-    def __init__(self, **getters):
-        self.__dict__.update(getters)
-
-
 class SimRobot(FairisRobot):
 
     def __init__(self, simulation):
         self.sim = simulation
-        self.rgb_camera = _Device(getRecognitionObjects=self.get_recognition_objects,
-                                  getRecognitionNumberOfObjects=lambda: len(self.get_recognition_objects()))
-        self.lidar = _Device(getRangeImage=lambda: list(self.get_lidar_range_image()))
-        self.compass = _Device(getValues=self._compass_vector)
 
     @classmethod
     def from_world(cls, world='task1', start='random', seed=0, noise='default', max_time=None):
@@ -67,11 +56,6 @@ class SimRobot(FairisRobot):
     def get_compass_reading(self):
         return self.sim.compass()
 
-    def _compass_vector(self):
-        # Webots' compass points north in the robot frame; FAIRIS turns it into the heading.
-        heading = np.radians(self.sim.compass())
-        return [np.sin(heading), np.cos(heading), 0.0]
-
     def get_encoder_readings(self):
         return list(self.sim.encoders)
 
@@ -87,11 +71,14 @@ class SimRobot(FairisRobot):
     def get_collision_count(self):
         return self.sim.collisions
 
-    def teleport_robot(self, x, y, theta):
+    def teleport_robot(self, x=0.0, y=0.0, z=0.0, theta=math.pi / 3):
+        """FAIRIS's signature (z is ignored: the arena is flat). The sensors read the new pose at
+        once, so no calibration step is needed."""
         self.sim.teleport(x, y, theta)
 
-    def move_to_start(self, index):
-        self.sim.teleport(*self.sim.world.start(index))
-
-    def move_to_random_start(self):
-        self.sim.teleport(*resolve_start(self.sim.world, 'random', np.random.default_rng(self.sim.seed)))
+    def move_to_start(self, index=None):
+        """To start `index` (0-based) of the world's list, or, as FAIRIS does, a random one
+        (drawn from the seed)."""
+        start = 'random' if index is None else 'index:%d' % index
+        pose = resolve_start(self.sim.world, start, np.random.default_rng(self.sim.seed))
+        self.teleport_robot(pose.x, pose.y, theta=pose.theta)

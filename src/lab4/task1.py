@@ -19,7 +19,7 @@ from lab4.cell_navigation import HEADINGS, BlockedMove, CellNavigator, Simulatio
 from lab4.coverage_planner import direction_between, plan_coverage
 from lab4.landmark_model import DEFAULT_SIGMA, cell_landmark_distances, cell_probabilities
 from lab4.landmark_sensing import SOURCES, LandmarkScan, rotation_to_see
-from lab4.task_log import format_cell_grid
+from lab4.task_log import TaskReport, format_cell_grid
 
 Task1Settings = namedtuple('Task1Settings', 'sigma distance_source max_entries_factor')
 Task1Settings.__new__.__defaults__ = (DEFAULT_SIGMA, 'camera', 3)
@@ -52,19 +52,6 @@ def log_row(entry):
 
 def is_correct(entry):
     return entry.best_cells == [entry.gps_cell]
-
-
-class Task1Report(object):
-    """Where the controller's output goes; the node prints and publishes, the batch collects."""
-
-    def line(self, text):
-        """One line of console output."""
-
-    def entry(self, entry):
-        """One Task1Entry, right after it is printed."""
-
-    def finish(self, result):
-        """The run is over (Task1Result); called just before the final line."""
 
 
 class Task1Result(namedtuple('Task1Result', 'entries finished reason visited cells_total collisions '
@@ -118,7 +105,7 @@ def landmark_names(world):
 
 
 class Task1Controller(object):
-    """Runs Task 1 on a FairisRobot in `world` (its map), sending output to a Task1Report."""
+    """Runs Task 1 on a FairisRobot in `world` (its map), sending output to a TaskReport."""
 
     def __init__(self, robot, world, report=None, settings=Task1Settings(), navigator=None):
         if not world.landmarks:
@@ -129,7 +116,7 @@ class Task1Controller(object):
         if not settings.sigma > 0.0 or settings.max_entries_factor < 1:
             raise ValueError('sigma must be > 0 and max_entries_factor >= 1')
         self.robot, self.world = robot, world
-        self.report = report or Task1Report()
+        self.report = report or TaskReport()
         self.settings = settings
         self.navigator = navigator or CellNavigator(robot, world.cell_size)
         self.distances = cell_landmark_distances(world)

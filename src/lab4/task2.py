@@ -22,7 +22,7 @@ from lab4.landmark_model import cell_landmark_distances, cell_likelihood
 from lab4.landmark_sensing import LandmarkScan
 from lab4.maze_world import wall_string
 from lab4.task1 import landmark_names
-from lab4.task_log import format_cell_grid, plot_cell_series, plot_positions
+from lab4.task_log import TaskReport, format_cell_grid, plot_cell_series, plot_positions
 from lab4.wall_model import WallSensorModel
 from lab4.wall_sensing import DEFAULT_HALF_WIDTH_DEG, observe_walls
 
@@ -48,19 +48,6 @@ Task2Entry = namedtuple('Task2Entry', [
     'gps_cell',           # the cell the GPS is in (None outside the arena)
     'collisions',         # contacts so far
 ])
-
-
-class Task2Report(object):
-    """Where the controller's output goes; the node prints and publishes, the batch collects."""
-
-    def line(self, text):
-        """One line of console output."""
-
-    def entry(self, entry):
-        """One Task2Entry, right after it is printed."""
-
-    def finish(self, result):
-        """The run is over (Task2Result); called just before the final line."""
 
 
 LOG_COLUMNS = ('entry', 'sim_time', 'new_cell', 'rel_i', 'rel_j', 'moved', 'walls', 'measurement_best',
@@ -169,7 +156,7 @@ class Task2Result(namedtuple('Task2Result', 'entries finished reason distinct_ce
 
 
 class Task2Controller(object):
-    """Runs Task 2 on a FairisRobot in `world` (its map), sending output to a Task2Report."""
+    """Runs Task 2 on a FairisRobot in `world` (its map), sending output to a TaskReport."""
 
     def __init__(self, robot, world, report=None, settings=Task2Settings()):
         if settings.min_cells < 1 or settings.move_attempts < 1:
@@ -178,7 +165,7 @@ class Task2Controller(object):
         self.robot = robot
         self.world = world
         self.navigator = CellNavigator(robot, world.cell_size)
-        self.report = report or Task2Report()
+        self.report = report or TaskReport()
         self.settings = settings
         self.landmark_distances = cell_landmark_distances(world)
         self.landmark_names = landmark_names(world)

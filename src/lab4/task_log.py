@@ -16,6 +16,19 @@ class TaskLogError(Exception):
     """A log or plot file cannot be written; the message is one line meant for the user."""
 
 
+class TaskReport(object):
+    """Where a task controller's output goes; the node prints and publishes, the batch collects."""
+
+    def line(self, text):
+        """One line of console output."""
+
+    def entry(self, entry):
+        """One cell entry (Task1Entry, Task2Entry), right after it is printed."""
+
+    def finish(self, result):
+        """The run is over (Task1Result, Task2Result); called just before the final line."""
+
+
 def format_cell_grid(world, values, fmt='%.4f'):
     """Per-cell values laid out like the arena (north up), the row's cell numbers in front."""
     values = np.asarray(values, dtype=float)

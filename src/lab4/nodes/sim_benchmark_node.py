@@ -24,6 +24,7 @@ def free_port():
 
 
 def node_rows(world, sim_seconds, free_seconds):
+    import rosgraph
     import rospy
     from rosgraph_msgs.msg import Clock
 
@@ -35,14 +36,11 @@ def node_rows(world, sim_seconds, free_seconds):
                               stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.time() + 30
-        while True:
-            try:
-                rospy.init_node('sim_benchmark', disable_signals=True)
-                break
-            except rospy.ROSInitException:
-                if time.time() > deadline:
-                    raise
-                time.sleep(0.2)
+        while not rosgraph.is_master_online():     # init_node would warn while it retries
+            if time.time() > deadline:
+                sys.exit('error: the benchmark\'s maze.launch started no ROS master within 30 s')
+            time.sleep(0.2)
+        rospy.init_node('sim_benchmark', disable_signals=True)
         clocks = []
         lock = threading.Lock()
 

@@ -4,11 +4,11 @@ The wiring is lab4.nodes.task_node's. Every cell entry is published with label "
 figure at the end (~plot_png) is the estimated-versus-GPS plot.
 """
 from lab4.nodes import task_node
-from lab4.task1 import LOG_COLUMNS, Task1Controller, Task1Report, Task1Settings, is_correct, log_row
+from lab4.task1 import LOG_COLUMNS, Task1Controller, Task1Settings, is_correct, log_row
 from lab4.task_log import plot_positions
 
 
-class Task1Node(task_node.TaskNode, Task1Report):
+class Task1Node(task_node.TaskNode):
 
     task = 1
     settings_type, controller_type = Task1Settings, Task1Controller

@@ -6,10 +6,10 @@ figures at the end are ~plot_png (cells and belief over time) and ~positions_png
 versus GPS positions).
 """
 from lab4.nodes import task_node
-from lab4.task2 import LOG_COLUMNS, Task2Controller, Task2Report, Task2Settings, log_row, plot_run
+from lab4.task2 import LOG_COLUMNS, Task2Controller, Task2Settings, log_row, plot_run
 
 
-class Task2Node(task_node.TaskNode, Task2Report):
+class Task2Node(task_node.TaskNode):
 
     task = 2
     settings_type, controller_type = Task2Settings, Task2Controller

@@ -16,7 +16,7 @@ from geometry_msgs.msg import Point
 from lab4.maze_world import MazeError, load_world
 from lab4.msg import CellProbabilities
 from lab4.nodes.ros_robot import RosRobot
-from lab4.task_log import RunLog, TaskLogError
+from lab4.task_log import RunLog, TaskLogError, TaskReport
 
 
 def output_path(param, filename):
@@ -27,12 +27,19 @@ def output_path(param, filename):
 
 def settings_from_params(settings_type):
     """A settings namedtuple from the node's private parameters, each cast to its default's type."""
-    defaults = settings_type()
-    return settings_type(**{name: type(getattr(defaults, name))(rospy.get_param('~' + name, getattr(defaults, name)))
-                            for name in settings_type._fields})
+    defaults, values = settings_type(), {}
+    for name in settings_type._fields:
+        default = getattr(defaults, name)
+        value = rospy.get_param('~' + name, default)
+        try:
+            values[name] = type(default)(value)
+        except (TypeError, ValueError):
+            raise MazeError('parameter %s: %r is not a %s' % (rospy.resolve_name('~' + name), value,
+                                                              type(default).__name__))
+    return settings_type(**values)
 
 
-class TaskNode(object):
+class TaskNode(TaskReport):
     """The node around one task controller; also the controller's report.
 
     A subclass sets `task` (1 or 2: default world, node and file names), `settings_type`,
@@ -47,11 +54,11 @@ class TaskNode(object):
         self.log_path = output_path('~log_csv', name + '_log.csv')
         self.plot_path = output_path('~plot_png', name + '_log.png')
         self.pub = rospy.Publisher('cell_probabilities', CellProbabilities, queue_size=100, latch=True)
+        settings = settings_from_params(self.settings_type)
         try:
-            settings = settings_from_params(self.settings_type)
             self.controller = self.controller_type(RosRobot(), self.world, self, settings)
-        except (TypeError, ValueError) as err:  # a bad setting, or a world the task cannot use
-            raise MazeError('bad %s_controller parameter: %s' % (name, err))
+        except ValueError as err:  # a setting out of range, or a world the task cannot use
+            raise MazeError('%s: %s' % (rospy.get_name().lstrip('/'), err))
         self.log = RunLog(self.log_path, self.log_columns)
         self.entries = []
 
@@ -100,5 +107,8 @@ def main(node_type):
         node = node_type()
     except (MazeError, TaskLogError) as err:
         print('error: %s' % err, file=sys.stderr)
+        sys.exit(2)
+    except rospy.ROSException as err:   # no step service: the simulator stopped (its line says why) or never came
+        print('error: no simulator step service (%s)' % err, file=sys.stderr)
         sys.exit(2)
     sys.exit(node.run())
