@@ -14,11 +14,12 @@ import time
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, TransformStamped
+from geometry_msgs.msg import Point, PoseStamped, TransformStamped
 from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from lab4.nodes.ros_geometry import planar_pose, yaw_quaternion
 from lab4.pose2d import between, compose, wrap
 from lab4.trajectory_plot import plot_run_files
 from lab4.trajectory_score import ScoreError
@@ -44,14 +45,6 @@ def belief_to_occupancy(belief_xy, decades):
     with np.errstate(divide='ignore'):
         level = 1.0 + np.log10(belief / top) / decades
     return np.ceil(np.clip(level, 0.0, 1.0) * BELIEF_TOP).astype(np.int8).T
-
-
-def _quaternion(theta):
-    return Quaternion(0.0, 0.0, math.sin(theta / 2.0), math.cos(theta / 2.0))
-
-
-def _pose(x, y, theta, z=0.0):
-    return Pose(Point(x, y, z), _quaternion(theta))
 
 
 def map_to_odom(estimate, odom_raw):
@@ -100,7 +93,7 @@ class LocalizationDisplay(object):
         self.ray_pub = rospy.Publisher('detection_rays', Marker, queue_size=100, latch=True)
         self.tf = tf2_ros.TransformBroadcaster()
         self.info = MapMetaData(resolution=grid.cell, width=grid.nx, height=grid.ny,
-                                origin=_pose(grid.x_min, grid.y_min, 0.0))
+                                origin=planar_pose(grid.x_min, grid.y_min, 0.0))
         self.estimate_path = Path()
         self.odometry_path = Path()
         self.stamp = self.tf_stamp = None
@@ -117,12 +110,12 @@ class LocalizationDisplay(object):
         for n, (tag_id, (x, y, z)) in enumerate(sorted(self.tags.items())):
             header = Header(frame_id=MAP_FRAME)
             markers.append(Marker(header=header, ns='tags', id=n, type=Marker.CUBE,
-                                  action=Marker.ADD, pose=_pose(x, y, 0.0, z),
+                                  action=Marker.ADD, pose=planar_pose(x, y, 0.0, z),
                                   scale=Point(0.2, 0.2, 0.2), color=TAG_COLOUR))
             # The label sits beside the cube, not on it, in the top-down view.
             markers.append(Marker(header=header, ns='tag_ids', id=n,
                                   type=Marker.TEXT_VIEW_FACING, action=Marker.ADD,
-                                  pose=_pose(x, y + 0.25, 0.0, z + 0.3), text=str(tag_id),
+                                  pose=planar_pose(x, y + 0.25, 0.0, z + 0.3), text=str(tag_id),
                                   scale=Point(0.0, 0.0, 0.3), color=ColorRGBA(1.0, 1.0, 1.0, 1.0)))
         self.tag_pub.publish(MarkerArray(markers))
 
@@ -184,7 +177,7 @@ class LocalizationDisplay(object):
             if (math.hypot(x - last.position.x, y - last.position.y) < spacing
                     and abs(wrap(turn)) < 0.1):
                 return
-        path.poses.append(PoseStamped(self._header(), _pose(x, y, theta)))
+        path.poses.append(PoseStamped(self._header(), planar_pose(x, y, theta)))
 
     def _publish_heavy(self, force):
         """Belief grid and both paths; built only for subscribers unless `force`."""
@@ -203,7 +196,7 @@ class LocalizationDisplay(object):
         map -> odom -> base_footprint, once per stamp (tf2 rejects a repeated stamp)."""
         estimate, _, odom_raw = self.state
         if force or self.pose_pub.get_num_connections():
-            self.pose_pub.publish(PoseStamped(self._header(), _pose(*estimate)))
+            self.pose_pub.publish(PoseStamped(self._header(), planar_pose(*estimate)))
         if self.tf_stamp == self.stamp or not self.tf.pub_tf.get_num_connections():
             return
         self.tf_stamp = self.stamp
@@ -218,7 +211,7 @@ class LocalizationDisplay(object):
             t.child_frame_id = child
             t.transform.translation.x = x
             t.transform.translation.y = y
-            t.transform.rotation = _quaternion(theta)
+            t.transform.rotation = yaw_quaternion(theta)
             transforms.append(t)
         self.tf.sendTransform(transforms)
 
@@ -236,5 +229,5 @@ class LocalizationDisplay(object):
             points.append(Point(estimate[0], estimate[1], 0.0))
             points.append(Point(wx, wy, tz))
         return Marker(header=self._header(), ns='detections', id=0, type=Marker.LINE_LIST,
-                      action=Marker.ADD if points else Marker.DELETE, pose=_pose(0.0, 0.0, 0.0),
+                      action=Marker.ADD if points else Marker.DELETE, pose=planar_pose(0.0, 0.0, 0.0),
                       scale=Point(0.03, 0.0, 0.0), color=RAY_COLOUR, points=points)

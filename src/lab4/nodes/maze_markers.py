@@ -6,20 +6,16 @@ Dynamic markers are only built when rviz (or anyone) subscribes.
 import math
 
 import rospy
-from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
+from geometry_msgs.msg import Point, Vector3
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from lab4.collision import ROBOT_RADIUS
+from lab4.nodes.ros_geometry import planar_pose
 
 WALL_HEIGHT = 0.5
 TRAIL_SPACING = 0.02      # m between GPS trail points
 OVERLAY_HEIGHT = 0.005
-
-
-def yaw_quaternion(theta):
-    """The rotation by `theta` (rad) about +z."""
-    return Quaternion(0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2))
 
 
 def probability_colour(q):
@@ -49,20 +45,20 @@ class MazeMarkers(object):
         markers = []
         for i, w in enumerate(self.world.walls):
             length = math.hypot(w.x2 - w.x1, w.y2 - w.y1) + w.width
-            pose = Pose(Point((w.x1 + w.x2) / 2, (w.y1 + w.y2) / 2, WALL_HEIGHT / 2),
-                        yaw_quaternion(math.atan2(w.y2 - w.y1, w.x2 - w.x1)))
+            pose = planar_pose((w.x1 + w.x2) / 2, (w.y1 + w.y2) / 2,
+                               math.atan2(w.y2 - w.y1, w.x2 - w.x1), WALL_HEIGHT / 2)
             markers.append(self._marker('walls', i, Marker.CUBE, pose=pose,
                                         scale=Vector3(length, max(w.width, 0.02), WALL_HEIGHT),
                                         color=ColorRGBA(0.55, 0.55, 0.6, 1.0)))
         for i, l in enumerate(self.world.landmarks):
             markers.append(self._marker('landmarks', i, Marker.CYLINDER,
-                                        pose=Pose(Point(l.x, l.y, l.height / 2), yaw_quaternion(0.0)),
+                                        pose=planar_pose(l.x, l.y, 0.0, l.height / 2),
                                         scale=Vector3(2 * l.radius, 2 * l.radius, l.height),
                                         color=ColorRGBA(l.color[0], l.color[1], l.color[2], 1.0)))
         for c in range(1, self.world.n_cells + 1):
             x, y = self.world.cell_center(c)
             markers.append(self._marker('cell_numbers', c, Marker.TEXT_VIEW_FACING,
-                                        pose=Pose(Point(x - 0.35, y + 0.35, 0.05), yaw_quaternion(0.0)),
+                                        pose=planar_pose(x - 0.35, y + 0.35, 0.0, 0.05),
                                         scale=Vector3(0, 0, 0.15), color=ColorRGBA(0.8, 0.8, 0.8, 1.0),
                                         text=str(c)))
         self.pub_world.publish(MarkerArray(markers))
@@ -79,11 +75,11 @@ class MazeMarkers(object):
         if self.pub_robot.get_num_connections() == 0:
             return
         body = self._marker('robot', 0, Marker.CYLINDER, stamp,
-                            pose=Pose(Point(pose.x, pose.y, 0.05), yaw_quaternion(0.0)),
+                            pose=planar_pose(pose.x, pose.y, 0.0, 0.05),
                             scale=Vector3(2 * ROBOT_RADIUS, 2 * ROBOT_RADIUS, 0.1),
                             color=ColorRGBA(0.2, 0.2, 0.25, 0.9))
         heading = self._marker('robot', 1, Marker.ARROW, stamp,
-                               pose=Pose(Point(pose.x, pose.y, 0.12), yaw_quaternion(pose.theta)),
+                               pose=planar_pose(pose.x, pose.y, pose.theta, 0.12),
                                scale=Vector3(0.3, 0.05, 0.05), color=ColorRGBA(1.0, 0.4, 0.0, 1.0))
         markers = [body, heading]
         if len(self.trail) > 1:
@@ -107,12 +103,12 @@ class MazeMarkers(object):
             tiles.points.append(Point(x, y, OVERLAY_HEIGHT / 2))
             tiles.colors.append(probability_colour(p / top))
             texts.append(self._marker('cell_values', c, Marker.TEXT_VIEW_FACING,
-                                      pose=Pose(Point(x, y - 0.3, 0.1), yaw_quaternion(0.0)), scale=Vector3(0, 0, 0.14),
+                                      pose=planar_pose(x, y - 0.3, 0.0, 0.1), scale=Vector3(0, 0, 0.14),
                                       color=ColorRGBA(1.0, 1.0, 0.3, 1.0) if c in best else ColorRGBA(1, 1, 1, 0.9),
                                       text='%.3f' % p))
         label = self._marker('cell_values', 0, Marker.TEXT_VIEW_FACING,
-                             pose=Pose(Point(0.5 * (self.world.x_min + self.world.x_max), self.world.y_max + 0.35, 0.1),
-                                       yaw_quaternion(0.0)),
+                             pose=planar_pose(0.5 * (self.world.x_min + self.world.x_max),
+                                              self.world.y_max + 0.35, 0.0, 0.1),
                              scale=Vector3(0, 0, 0.2), color=ColorRGBA(1, 1, 1, 1),
                              text='%s  best: %s' % (msg.label, ' '.join(str(c) for c in msg.best_cells)))
         self.pub_cells.publish(MarkerArray([tiles, label] + texts))

@@ -28,7 +28,8 @@ from lab4.maze_sim import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_
                            MazeSimulation)
 from lab4.maze_world import MazeError, load_world, resolve_start
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
-from lab4.nodes.maze_markers import MazeMarkers, yaw_quaternion
+from lab4.nodes.maze_markers import MazeMarkers
+from lab4.nodes.ros_geometry import yaw_quaternion
 from lab4.srv import Step, StepResponse
 
 WHEEL_JOINTS = ['front_left_wheel', 'front_right_wheel', 'rear_left_wheel', 'rear_right_wheel']
