@@ -59,6 +59,16 @@ def test_update_multiplies_and_normalises(maze8):
     assert f.peak() == pytest.approx(4.0 / 28.0)
 
 
+def test_update_weighs_the_measurement_by_the_prior(maze8):
+    f = CellFilter(maze8)
+    f.belief = 0.8 * one_hot(maze8, 1) + 0.2 * one_hot(maze8, 2)
+    like = np.ones(25)
+    like[2 - 1] = 3.0
+    f.update(like)
+    assert f.belief[1 - 1] == pytest.approx(0.8 / 1.4) and f.belief[2 - 1] == pytest.approx(0.6 / 1.4)
+    assert f.best_cells() == [1]
+
+
 def test_update_contradicting_the_belief_restarts_from_the_measurement(maze8):
     f = CellFilter(maze8)
     f.belief = one_hot(maze8, 1)

@@ -7,6 +7,7 @@ import pytest
 from lab4.bag_reader import read_bag
 from lab4.grid import Grid, GridError
 from lab4.grid_filter import GridFilter, Residuals
+from lab4.pose2d import compose
 from lab4.tag_map import load_tags
 from lab4.trajectory_score import TRUTH_COLUMNS, position_error, read_columns
 
@@ -35,6 +36,21 @@ def test_known_start_prior_is_the_start_cell(grid):
     assert float(f.belief.sum()) == pytest.approx(1.0, abs=1e-5)
 
 
+def test_known_start_prior_wraps_around_heading_zero(grid):
+    f = GridFilter(grid, TAGS, start=(1.65, 0.15, 0.0))
+    assert f.estimate()[0] == (17, 2, 1)
+    per_bin = f.belief.sum(axis=(0, 1), dtype=np.float64)
+    assert per_bin[35] == pytest.approx(per_bin[1], rel=1e-5) and per_bin[35] > 0.05
+
+
+def test_belief_floor_keeps_every_state_reachable(grid):
+    # Without the outlier floor most states score 0; belief_floor puts them back at floor / size.
+    f = GridFilter(grid, TAGS, outlier_probability=0.0, belief_floor=1e-6)
+    assert f.measurement(1.0, seen_from(START, [1, 2])) is not None
+    assert float(f.belief.min()) == pytest.approx(1e-6 / grid.size, rel=1e-3)
+    assert float(f.belief.sum(dtype=np.float64)) == pytest.approx(1.0, abs=1e-5)
+
+
 def test_unknown_start_is_uniform(grid):
     f = GridFilter(grid, TAGS, initial_pose='unknown')
     assert float(f.belief.max()) == pytest.approx(1.0 / grid.size)
@@ -57,14 +73,21 @@ def test_motion_is_accumulated_until_it_matters(grid):
 
 
 def test_measurement_is_scored_at_the_pending_pose(grid):
-    # Unknown start: only the measurement says where the robot is. It drove 0.04 m (below a
-    # motion step) after the odometry origin; the detections are from where it is now.
-    f = GridFilter(grid, TAGS, initial_pose='unknown', translation_step=0.06)
+    # Unknown start: only the measurement says where the robot is. It drove 0.3 m and turned
+    # 20 degrees (below the motion steps set here) after the odometry origin; the detections are
+    # from where it is now. A state s stands for s (+) pending, so the belief must peak at the
+    # state the robot was in at the origin, 3 cells and 2 bins away from where it is now.
+    f = GridFilter(grid, TAGS, initial_pose='unknown', translation_step=1.0,
+                   rotation_step=math.radians(30))
     f.odometry(0.0, 0.0, 0.0, 0.0)
-    truth = (4.05, 3.05, math.radians(30))
-    assert f.odometry(1.0, 0.04, 0.0, 0.0) is None
+    origin = (4.05, 3.05, math.radians(30))
+    pending = (0.3, 0.04, math.radians(20))
+    truth = compose(origin, pending)
+    assert f.odometry(1.0, *pending) is None
     step = f.measurement(1.1, seen_from(truth, [1, 2, 3]))
     assert step.kind == 'measurement'
+    assert np.unravel_index(f.belief.argmax(), grid.shape) == tuple(grid.index(*origin))
+    assert step.index == tuple(int(v) for v in grid.one_based(*grid.index(*truth)))
     assert math.hypot(step.pose[0] - truth[0], step.pose[1] - truth[1]) < 0.05
     assert abs(math.remainder(step.pose[2] - truth[2], 2 * math.pi)) < math.radians(5)
 
@@ -82,6 +105,23 @@ def test_collapse_guard_skips_impossible_measurement(grid):
     step = f.measurement(2.0, seen_from(START, [1, 2]))
     assert step is not None and f.counts['measurement'] == 1
     assert float(f.belief.sum()) == pytest.approx(1.0, abs=1e-5)
+
+
+def test_collapse_guard_catches_a_posterior_sum_too_small_to_normalise(grid):
+    # Pure Gaussians, no floor: two detections 0.38 m and 30 degrees off leave the one-cell prior
+    # a posterior sum below float32's smallest normal number. Dividing by it would overflow to
+    # inf and turn the belief into NaN for the rest of the run; the guard must skip it instead.
+    warnings = []
+    f = GridFilter(grid, TAGS, outlier_probability=0.0, belief_floor=0.0, initial_sigma_xy=0.0,
+                   initial_sigma_theta=0.0, warn=warnings.append)
+    before = f.belief.copy()
+    detections = []
+    for tag_id, x, y, z in seen_from(START, [1, 2]):
+        r, b = math.hypot(x, y) + 0.38, math.atan2(y, x) + math.radians(30.5)
+        detections.append((tag_id, r * math.cos(b), r * math.sin(b), z))
+    assert f.measurement(1.0, detections) is None
+    assert f.counts['collapsed'] == 1 and warnings and 'skipped' in warnings[0]
+    assert np.array_equal(f.belief, before)
 
 
 def test_outlier_floor_survives_a_bad_detection(grid):

@@ -1,7 +1,9 @@
 import subprocess
 import sys
 
-from lab4.last_line import closing_line, run
+import pytest
+
+from lab4.last_line import closing_line, main, run
 
 
 def test_closing_line():
@@ -55,3 +57,12 @@ def test_error_line_comes_after_a_stopped_controllers_line(capfd):
     out = capfd.readouterr().out.splitlines()
     assert out[-2].startswith('task not finished: controller exited with status 1')
     assert out[-1] == 'error: no start positions'
+
+
+def test_a_command_that_cannot_be_run_is_one_error_line(monkeypatch, capsys):
+    monkeypatch.setattr(sys, 'argv', ['repeat_last_line', '/nonexistent/controller'])
+    with pytest.raises(SystemExit) as stop:
+        main()
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: cannot run /nonexistent/controller: No such file or directory']

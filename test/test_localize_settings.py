@@ -4,7 +4,7 @@ import pytest
 
 from lab4.grid_filter import GridFilter
 from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
-                                    make_grid)
+                                    make_grid, optional_number)
 
 
 def test_defaults_are_the_spec_values():
@@ -27,6 +27,16 @@ def test_bad_parameters(name, value):
     with pytest.raises(SettingsError, match=name):
         make_grid(params)
         filter_arguments(params)
+
+
+def test_optional_numbers_of_the_node():
+    # rate, progress_percent, wait_for_subscribers and the display throttles (rosrun _rate:=abc
+    # must be one error line, not a traceback).
+    assert optional_number({}, 'rate', 0.0) == 0.0
+    assert optional_number({'rate': 2}, 'rate', 0.0) == 2.0
+    for value in ('abc', float('nan'), None, True):
+        with pytest.raises(SettingsError, match='parameter rate must be a finite number'):
+            optional_number({'rate': value}, 'rate', 0.0)
 
 
 def test_missing_default_bag_falls_back_to_the_synthetic_bag(tmp_path):

@@ -83,3 +83,18 @@ def test_to_frame_and_residuals():
 def test_bad_noise(grid, kwargs):
     with pytest.raises(ValueError):
         MeasurementModel(grid, TAGS, **kwargs)
+
+
+def test_bearing_wraps_around_heading_zero(grid, model):
+    # From the centre of cell (10, 20) tag 1 is seen straight ahead, so the robot faces the
+    # world direction to the tag, -1.47 degrees: bins 35, 0 and 1 straddle the wrap of the
+    # headings and of the bearing table.
+    i, j = 10, 20
+    cx, cy = grid.xs[i], grid.ys[j]
+    needed = math.atan2(TAGS[1][1] - cy, TAGS[1][0] - cx)
+    likelihood, _, _ = model.likelihood([(1, math.hypot(TAGS[1][0] - cx, TAGS[1][1] - cy), 0.0, 0.0)])
+    for k in (35, 0, 1):
+        off = math.remainder(grid.thetas[k] - needed, 2 * math.pi)
+        expected = math.exp(-0.5 * (off / model.bearing_noise) ** 2)
+        assert likelihood[i, j, k] == pytest.approx(expected, rel=0.05, abs=2e-3)
+    assert likelihood[i, j, 35] > likelihood[i, j, 1] > 0.05

@@ -55,6 +55,8 @@ def test_passes_needed():
     (0, 0.3, 0.0, (19, 1, 0)),    # facing +x: 3 cells right
     (18, 0.2, 0.0, (14, 1, 18)),  # facing -x: 2 cells left
     (9, 0.0, 0.2, (14, 1, 9)),    # facing +y, 0.2 m to the robot's left is -x
+    (0, 0.0, 0.2, (16, 3, 0)),    # facing +x, 0.2 m to the left is +y
+    (27, 0.0, 0.2, (18, 1, 27)),  # facing -y, 0.2 m to the left is +x
 ])
 def test_pure_translation_moves_point_mass(grid, k, dx, dy, want):
     model = MotionModel(grid, translation_noise=0.0)

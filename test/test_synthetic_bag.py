@@ -199,3 +199,10 @@ def test_unfinished_path_is_an_error(tmp_path, capsys):
     args = ['--out', str(tmp_path / 'x.bag'), '--truth', str(tmp_path / 'x.csv'), '--seed', '1']
     assert sb.main(args + ['--waypoints', '500,500']) == 2
     assert capsys.readouterr().err.startswith('error: the path is not finished')
+
+
+def test_negative_seed_is_an_error(tmp_path, capsys):
+    args = ['--out', str(tmp_path / 'x.bag'), '--truth', str(tmp_path / 'x.csv'), '--seed', '-1']
+    assert sb.main(args) == 2
+    assert capsys.readouterr().err.splitlines() == ['error: --seed must be >= 0, got -1']
+    assert not (tmp_path / 'x.bag').exists()

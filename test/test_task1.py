@@ -124,6 +124,10 @@ def test_a_wrong_estimate_is_replanned_from_without_collisions(task1):
     result, _ = run(task1, 2, robot_type=SwappedColoursAtFirst)
     first, second = result.entries[:2]
     assert first.best_cell == 4 and first.gps_cell == 2        # the mirror image of cell 2
+    # ... and the run says so: the log row, the console and the count.
+    assert log_row(first)['correct'] is False
+    assert format_entry(task1, first, landmark_names(task1))[-2].endswith('WRONG')
+    assert result.correct_entries == len(result.entries) - 1
     assert second.best_cells == [second.gps_cell]              # measured right again from then on
     assert all(e.best_cells == [e.gps_cell] for e in result.entries[1:])
     assert result.finished and result.collisions == 0

@@ -12,7 +12,8 @@ the motion noise waits for the next flush. Every flush and every measurement is 
 Estimate: the most likely state, or the probability-weighted mean of the states around it
 (`estimate: mean`, a 3 x 3 x 3 window, circular mean in heading), composed with `pending`.
 
-Collapse guard: a measurement whose posterior sums to 0 or is not finite (a wrong map, an
+Collapse guard: a measurement whose posterior sums to 0 (or below the dtype's smallest normal
+number, which cannot be normalised) or is not finite (a wrong map, an
 impossible detection, outlier_probability 0) is skipped: the belief stays, the event is counted
 and reported through `warn`. After every measurement `belief_floor` of the mass is spread evenly
 over the grid: it keeps every state reachable again (a wrong lock can recover) and keeps float32
@@ -153,7 +154,8 @@ class GridFilter(object):
             return None
         posterior = np.multiply(self.belief, likelihood, out=likelihood)
         total = float(posterior.sum())
-        if not (math.isfinite(total) and total > 0.0):
+        # Below the smallest normal number 1 / total overflows the dtype (inf, then NaN belief).
+        if not (math.isfinite(total) and total > np.finfo(posterior.dtype).tiny):
             self.counts['collapsed'] += 1
             self.warn('%.3f: measurement of tags %s fits no state of the belief (posterior sum %r);'
                       ' skipped' % (stamp, [d[0] for d in detections], total))

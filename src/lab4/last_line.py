@@ -88,4 +88,9 @@ def main():
     if not args:
         sys.stderr.write('error: usage: repeat_last_line [--on-failure-only] COMMAND [ARGS...]\n')
         sys.exit(2)
-    sys.exit(run(args, os.getppid(), on_failure_only)[0])
+    try:
+        status = run(args, os.getppid(), on_failure_only)[0]
+    except OSError as err:
+        sys.stderr.write('error: cannot run %s: %s\n' % (args[0], err.strerror or err))
+        sys.exit(2)
+    sys.exit(status)

@@ -30,6 +30,11 @@ def _number(params, name):
     return float(value)
 
 
+def optional_number(params, name, default):
+    """params[name] as a float (SettingsError if it is not a finite number), or `default`."""
+    return _number(params, name) if name in params else float(default)
+
+
 def make_grid(params):
     """The Grid described by `params`."""
     n = lambda name: _number(params, name)

@@ -352,6 +352,8 @@ def main(argv=None):
     try:
         if settings.speed <= 0:
             raise SyntheticError('--speed must be positive')
+        if args.seed < 0:
+            raise SyntheticError('--seed must be >= 0, got %d' % args.seed)
         ids, xyz = tag_arrays(load_tags(args.tags))
         run = simulate(settings, ids, xyz, args.seed)
         write_bag(args.out, run, settings)

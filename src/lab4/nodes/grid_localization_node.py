@@ -13,7 +13,7 @@ from lab4.console import COLUMNS, step_line, summary_line
 from lab4.grid import GridError
 from lab4.grid_filter import GridFilter, Residuals
 from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
-                                    make_grid)
+                                    make_grid, optional_number)
 from lab4.msg import PoseEstimate
 from lab4.nodes.localization_display import LocalizationDisplay
 from lab4.tag_map import TagMapError, load_tags
@@ -58,18 +58,20 @@ class GridLocalizationNode(object):
             grid = make_grid(p)
             localizer = GridFilter(grid, tags, initial_pose=initial, warn=self._warn,
                                    **filter_arguments(p))
+            rate = optional_number(p, 'rate', 0.0)
+            progress = optional_number(p, 'progress_percent', 0.0)
+            subscribers = int(optional_number(p, 'wait_for_subscribers', 0))
+            display = LocalizationDisplay(grid, tags)
             log = TrajectoryLog(p['output'])
         except INPUT_ERRORS as err:
             print('error: %s' % err, file=sys.stderr, flush=True)
             return 2
         say('# %s; %r' % (stream.summary(), grid))
-        display = LocalizationDisplay(grid, tags)
         display.publish_static()
         residuals = Residuals(tags)
-        waited = self._wait_for_subscribers(int(p.get('wait_for_subscribers', 0)))
+        waited = self._wait_for_subscribers(subscribers)
         with log:
-            interrupted = self._loop(stream, localizer, log, display, residuals,
-                                     float(p.get('rate', 0.0)))
+            interrupted = self._loop(stream, localizer, log, display, residuals, rate, progress)
         plot = display.finish(p['output'])
         say('# trajectory %s%s' % (p['output'], ', plot %s' % plot if plot else ''))
         say(summary_line(localizer.counts, residuals.summary(), time.time() - started - waited,
@@ -95,11 +97,10 @@ class GridLocalizationNode(object):
     def _warn(self, message):
         say('# warning: %s' % message)
 
-    def _loop(self, stream, localizer, log, display, residuals, rate):
+    def _loop(self, stream, localizer, log, display, residuals, rate, percent):
         """Run every step; True if stopped by shutdown (Ctrl-C) before the end of the bag."""
         events = stream.events
         first, last = (events[0].stamp, events[-1].stamp) if events else (0.0, 0.0)
-        percent = float(self.params.get('progress_percent', 0))
         next_progress = percent
         started = time.time()
         say(COLUMNS)

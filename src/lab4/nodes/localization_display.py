@@ -19,6 +19,7 @@ from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from lab4.localize_settings import optional_number
 from lab4.nodes.ros_geometry import planar_pose, yaw_quaternion
 from lab4.pose2d import between, compose, wrap
 from lab4.trajectory_plot import plot_run_files
@@ -76,8 +77,9 @@ class LocalizationDisplay(object):
     def __init__(self, grid, tags):
         self.grid = grid
         self.tags = dict(tags)
+        params = rospy.get_param('~', {})
         def param(name, default):
-            return float(rospy.get_param('~' + name, default))
+            return optional_number(params, name, default)
         light = (param('display_period', 0.1), param('display_wall_period', 0.04))
         self.light = Throttle(*light)
         self.ray_throttle = Throttle(*light)

@@ -12,13 +12,17 @@ class TagFramesNode(object):
     """Reads ~bag and publishes every non-empty detection array on `tags_robot`, in stamp order."""
 
     def __init__(self):
-        self.bag = rospy.get_param('~bag')
+        self.bag = rospy.get_param('~bag', None)
         self.odom_topic = rospy.get_param('~odom_topic', '/odom')
         self.tag_topic = rospy.get_param('~tag_topic', '/tag_detections')
         self.frame_id = rospy.get_param('~frame_id', 'base_footprint')
         self.pub = rospy.Publisher('tags_robot', TagObservation, queue_size=1000)
 
     def run(self):
+        if self.bag is None:
+            rospy.logfatal('error: parameter ~bag not set (roslaunch lab4 tag_frames.launch bag:=BAG, '
+                           'or rosrun lab4 tag_frames _bag:=BAG)')
+            return 2
         try:
             stream = read_bag(self.bag, self.odom_topic, self.tag_topic)
         except BagError as err:
