@@ -23,6 +23,7 @@
     <param name="initial_pose" value="$(arg initial_pose)"/>
     <param name="rate" value="$(arg rate)" type="double"/>
     <param name="linger" value="$(arg show_rviz)"/>
+    <param name="rviz" value="$(arg rviz)" type="str"/>
     <!-- Without data/lab4.bag the default run uses the package's synthetic bag. -->
     <param name="default_bag" value="$(find lab4)/data/lab4.bag"/>
     <param name="default_tags" value="$(find lab4)/data/tag_groundtruth.csv"/>

@@ -4,7 +4,7 @@ import pytest
 
 from lab4.grid_filter import GridFilter
 from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
-                                    make_grid, optional_number)
+                                    make_grid, optional_number, rviz_choice)
 
 
 def test_defaults_are_the_spec_values():
@@ -37,6 +37,14 @@ def test_optional_numbers_of_the_node():
     for value in ('abc', float('nan'), None, True):
         with pytest.raises(SettingsError, match='parameter rate must be a finite number'):
             optional_number({'rate': value}, 'rate', 0.0)
+
+
+def test_rviz_choice():
+    assert rviz_choice({}) == 'auto'
+    # roslaunch hands `rviz:=true` over as a boolean
+    assert rviz_choice({'rviz': True}) == 'true' and rviz_choice({'rviz': 'False'}) == 'false'
+    with pytest.raises(SettingsError, match="rviz must be auto, true or false, got 'maybe'"):
+        rviz_choice({'rviz': 'maybe'})
 
 
 def test_missing_default_bag_falls_back_to_the_synthetic_bag(tmp_path):

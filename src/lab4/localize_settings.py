@@ -35,6 +35,14 @@ def optional_number(params, name, default):
     return _number(params, name) if name in params else float(default)
 
 
+def rviz_choice(params):
+    """The launch file's `rviz` arg (auto, true or false) as a lower-case string."""
+    value = str(params.get('rviz', 'auto')).lower()
+    if value not in ('auto', 'true', 'false'):
+        raise SettingsError('rviz must be auto, true or false, got %r' % (params['rviz'],))
+    return value
+
+
 def make_grid(params):
     """The Grid described by `params`."""
     n = lambda name: _number(params, name)

@@ -13,7 +13,7 @@ from lab4.console import COLUMNS, step_line, summary_line
 from lab4.grid import GridError
 from lab4.grid_filter import GridFilter, Residuals
 from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
-                                    make_grid, optional_number)
+                                    make_grid, optional_number, rviz_choice)
 from lab4.msg import PoseEstimate
 from lab4.nodes.localization_display import LocalizationDisplay
 from lab4.tag_map import TagMapError, load_tags
@@ -61,6 +61,7 @@ class GridLocalizationNode(object):
             rate = optional_number(p, 'rate', 0.0)
             progress = optional_number(p, 'progress_percent', 0.0)
             subscribers = int(optional_number(p, 'wait_for_subscribers', 0))
+            rviz_choice(p)   # the launch file acts on it; a typo must not pass for "false"
             display = LocalizationDisplay(grid, tags)
             log = TrajectoryLog(p['output'])
         except INPUT_ERRORS as err:
