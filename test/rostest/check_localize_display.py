@@ -18,6 +18,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from lab4.msg import PoseEstimate
 from lab4.tag_map import load_tags
 from lab4.trajectory_log import read_trajectory
+from localize_run import remove_run_files, wait_until_quiet
 
 # The filter node publishes its printed estimate here; its parameters hold the grid.
 ESTIMATE_TOPIC = '/estimate'
@@ -56,17 +57,9 @@ class Recorder(object):
         rospy.Subscriber(ESTIMATE_TOPIC, PoseEstimate, self.msgs['printed'].append,
                          queue_size=None)
 
-    def wait_for_end(self, quiet=2.0, limit=60.0):
-        """Until the estimate stops changing for `quiet` s (the bag is done), at most `limit` s."""
-        deadline = rospy.get_time() + limit
-        count, since = -1, rospy.get_time()
-        while rospy.get_time() < deadline and not rospy.is_shutdown():
-            n = len(self.msgs['pose'])
-            if n != count:
-                count, since = n, rospy.get_time()
-            elif n and rospy.get_time() - since > quiet:
-                return
-            rospy.sleep(0.1)
+    def wait_for_end(self):
+        """Until the estimate pose stops changing (the bag is done)."""
+        wait_until_quiet(lambda: len(self.msgs['pose']))
 
 
 class TestLocalizeDisplay(unittest.TestCase):
@@ -81,10 +74,7 @@ class TestLocalizeDisplay(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        # The run's trajectory CSV and PNG are this test's litter.
-        for path in (cls.csv_path, os.path.splitext(cls.csv_path)[0] + '.png'):
-            if os.path.exists(path):
-                os.remove(path)
+        remove_run_files(cls.csv_path)
 
     def test_tag_markers(self):
         self.assertTrue(self.msgs['tags'], 'no MarkerArray on tag_markers')

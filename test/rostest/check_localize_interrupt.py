@@ -13,6 +13,7 @@ from xmlrpc.client import ServerProxy
 
 from lab4.msg import PoseEstimate
 from lab4.trajectory_log import read_trajectory
+from localize_run import remove_run_files
 
 NODE = '/grid_localization'
 STEPS_BEFORE_INTERRUPT = 30
@@ -52,9 +53,7 @@ class TestLocalizeInterrupt(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        for path in (cls.output, os.path.splitext(cls.output)[0] + '.png'):
-            if os.path.exists(path):
-                os.remove(path)
+        remove_run_files(cls.output)
 
     def test_csv_holds_every_step_so_far(self):
         self.assertTrue(self.exited, 'grid_localization still runs 20 s after SIGINT')

@@ -8,6 +8,7 @@ import rostest
 
 from lab4.msg import PoseEstimate
 from lab4.trajectory_log import read_trajectory
+from localize_run import remove_run_files, wait_until_quiet
 
 
 class TestLocalizeLab4(unittest.TestCase):
@@ -16,16 +17,12 @@ class TestLocalizeLab4(unittest.TestCase):
     def setUpClass(cls):
         cls.msgs = []
         rospy.Subscriber('estimate', PoseEstimate, cls.msgs.append, queue_size=None)
-        # Until no estimate came for 2 s after the first (the bag is done), at most 60 s.
-        deadline = rospy.get_time() + 60.0
-        count, since = -1, rospy.get_time()
-        while rospy.get_time() < deadline and not rospy.is_shutdown():
-            if len(cls.msgs) != count:
-                count, since = len(cls.msgs), rospy.get_time()
-            elif count > 0 and rospy.get_time() - since > 2.0:
-                break
-            rospy.sleep(0.1)
+        wait_until_quiet(lambda: len(cls.msgs), quiet=2.0, limit=60.0)
         cls.rows = read_trajectory(rospy.get_param('~output'))
+
+    @classmethod
+    def tearDownClass(cls):
+        remove_run_files(rospy.get_param('~output'))
 
     def test_one_estimate_per_step(self):
         self.assertGreater(len(self.msgs), 610)

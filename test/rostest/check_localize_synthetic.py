@@ -17,6 +17,7 @@ import rostest
 from lab4 import trajectory_score as ts
 from lab4.grid import Grid
 from lab4.msg import PoseEstimate
+from localize_run import remove_run_files, wait_until_quiet
 
 MEDIAN_BOUND = 0.10
 P95_BOUND = 0.25
@@ -33,16 +34,9 @@ def _listen():
                          queue_size=None)
 
 
-def _wait(run, quiet=5.0, limit=100.0):
-    """Until `run` has published and then been quiet for `quiet` s (its bag is done)."""
-    start = rospy.get_time()
-    count, changed = 0, start
-    while not rospy.is_shutdown() and rospy.get_time() - start < limit:
-        rospy.sleep(0.2)
-        if len(messages[run]) != count:
-            count, changed = len(messages[run]), rospy.get_time()
-        elif count and rospy.get_time() - changed > quiet:
-            break
+def _wait(run):
+    """The estimates of `run`, once its bag is done."""
+    wait_until_quiet(lambda: len(messages[run]), quiet=5.0, limit=100.0)
     return messages[run]
 
 
@@ -66,6 +60,11 @@ class TestLocalizeSynthetic(unittest.TestCase):
     def setUpClass(cls):
         cls.truth = ts.read_columns(rospy.get_param('~truth'), ts.TRUTH_COLUMNS)
         cls.grid = Grid()
+
+    @classmethod
+    def tearDownClass(cls):
+        for run in RUNS:
+            remove_run_files(rospy.get_param('/%s/grid_localization/output' % run))
 
     def _errors(self, run):
         msgs = _wait(run)
