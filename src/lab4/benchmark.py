@@ -42,7 +42,6 @@ def run_once(stream, tags, params, initial_pose):
     residuals = Residuals(tags)
     for step in localizer.run(stream.events):
         residuals.add(step)
-        localizer.belief_xy()  # what the node hands the display every step
     return dict(grid=grid, counts=localizer.counts, seconds=localizer.seconds,
                 run=time.perf_counter() - wall, cpu=time.process_time() - cpu,
                 residuals=residuals.summary(), memory=peak_memory_mb())

@@ -115,7 +115,7 @@ class GridLocalizationNode(object):
             residuals.add(step)
             self._publish(step, localizer.counts['steps'])
             display.update(step.stamp, step.pose, step.odom_world, step.odom,
-                           localizer.belief_xy(), step.detections)
+                           localizer.belief_xy, step.detections)
             done = 100.0 * (step.stamp - first) / (last - first) if last > first else 100.0
             if percent > 0 and done >= next_progress:
                 say('# progress %3.0f%% (%.1f of %.1f s of bag, %.2f s wall)'

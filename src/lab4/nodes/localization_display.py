@@ -100,7 +100,7 @@ class LocalizationDisplay(object):
         self.odometry_path = Path()
         self.stamp = self.tf_stamp = None
         self.state = None
-        self.belief = None
+        self.belief_xy = None
         self.rays_shown = False
 
     def _header(self):
@@ -122,10 +122,13 @@ class LocalizationDisplay(object):
         self.tag_pub.publish(MarkerArray(markers))
 
     def update(self, stamp, estimate, odom_world, odom_raw, belief_xy, detections):
-        """Publish one filter step (see the contract in README "Watching it in rviz / plots")."""
+        """Publish one filter step (see the contract in README "Watching it in rviz / plots").
+
+        `belief_xy` returns the belief summed over heading; it is called only when the heat map
+        is published, not on every step."""
         self.stamp = stamp
         self.state = (estimate, odom_world, odom_raw)
-        self.belief = belief_xy
+        self.belief_xy = belief_xy
         self._append(self.estimate_path, estimate, self.spacing)
         self._append(self.odometry_path, odom_world, self.spacing)
         # A measurement step is shown whenever the rays are due, so that rays and pose agree.
@@ -185,7 +188,7 @@ class LocalizationDisplay(object):
         """Belief grid and both paths; built only for subscribers unless `force`."""
         if force or self.belief_pub.get_num_connections():
             grid = OccupancyGrid(header=self._header(), info=self.info)
-            grid.data = belief_to_occupancy(self.belief, self.decades).ravel().tolist()
+            grid.data = belief_to_occupancy(self.belief_xy(), self.decades).ravel().tolist()
             self.belief_pub.publish(grid)
         for path, pub in ((self.estimate_path, self.estimate_path_pub),
                           (self.odometry_path, self.odometry_path_pub)):
