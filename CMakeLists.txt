@@ -23,8 +23,17 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Every node-level test is a .test file in test/rostest; unit tests run under pytest.
   file(GLOB LAB4_ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  # The rostests that replay the course's lab4.bag read it from $LAB4_DATA_DIR; tools/test.sh
+  # passes that folder as LAB4_COURSE_DATA. Without lab4.bag there they are left out, and said so.
+  set(LAB4_COURSE_DATA "" CACHE PATH "folder holding the course's lab4.bag and tag_groundtruth.csv")
   foreach(t ${LAB4_ROSTESTS})
-    add_rostest(${t})
+    file(STRINGS ${t} needs_course_data REGEX "LAB4_DATA_DIR")
+    if(needs_course_data AND NOT EXISTS "${LAB4_COURSE_DATA}/lab4.bag")
+      get_filename_component(name ${t} NAME)
+      message(STATUS "lab4: not running ${name}: no lab4.bag in '${LAB4_COURSE_DATA}'")
+    else()
+      add_rostest(${t})
+    endif()
   endforeach()
   # Task 1 from a second start (task1.test's own default is another one).
   add_rostest(test/rostest/task1.test ARGS start_cell:=19)

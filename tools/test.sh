@@ -18,7 +18,11 @@ cd "$pkg_dir"
 pytest_rc=$?
 [ $pytest_rc -eq 5 ] && pytest_rc=0   # no test collected is reported by the counts below
 
-(cd "$ws" && catkin_make run_tests)
+if [ ! -f "$LAB4_DATA_DIR/lab4.bag" ]; then
+  echo "# no course data at $LAB4_DATA_DIR (set LAB4_DATA_DIR): the tests that need lab4.bag," \
+       "the maze XML files or tag_groundtruth.csv are skipped, and the rostests on lab4.bag not run"
+fi
+(cd "$ws" && catkin_make run_tests -DLAB4_COURSE_DATA="$LAB4_DATA_DIR")
 catkin_test_results "$results"
 catkin_rc=$?
 
