@@ -23,7 +23,7 @@ if [ ! -f "$LAB4_DATA_DIR/lab4.bag" ]; then
        "the maze XML files or tag_groundtruth.csv are skipped, and the rostests on lab4.bag not run"
 fi
 (cd "$ws" && catkin_make run_tests -DLAB4_COURSE_DATA="$LAB4_DATA_DIR")
-catkin_test_results "$results"
+catkin_test_results --verbose "$results"
 catkin_rc=$?
 
 /usr/bin/python3 "$pkg_dir/tools/count_results.py" "$results"

@@ -75,7 +75,9 @@ class TestLocalizeRviz(unittest.TestCase):
             deadline = time.time() + float(rospy.get_param('~wait', 45.0))
             while time.time() < deadline and rviz.poll() is None:
                 time.sleep(1.0)
-                if subprocess.call(['import', '-window', 'root', shot], env=env,
+                # png24: a screen still all black or grey would otherwise be written as a
+                # grayscale PNG, which reads back without colour channels.
+                if subprocess.call(['import', '-window', 'root', 'png24:' + shot], env=env,
                                    stderr=subprocess.DEVNULL) == 0:
                     counts = colour_counts(shot)
                     if min(counts.values()) >= MIN_PIXELS:

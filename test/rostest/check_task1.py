@@ -34,4 +34,4 @@ class TestTask1(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('check_task1')
-    rostest.rosrun('lab4', 'task1_run', TestTask1)
+    rostest.rosrun('lab4', 'task1_run_cell%s' % rospy.get_param('~start_cell'), TestTask1)
