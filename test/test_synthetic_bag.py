@@ -206,3 +206,17 @@ def test_negative_seed_is_an_error(tmp_path, capsys):
     assert sb.main(args) == 2
     assert capsys.readouterr().err.splitlines() == ['error: --seed must be >= 0, got -1']
     assert not (tmp_path / 'x.bag').exists()
+
+
+@pytest.mark.parametrize('flag, value, message', [
+    ('--range-noise', 'nan', 'error: --range-noise must be a finite number, got nan'),
+    ('--odom-noise', '-0.1', 'error: --odom-noise must be >= 0, got -0.1'),
+    ('--miss', '1.5', 'error: --miss must be >= 0 and <= 1, got 1.5'),
+    ('--speed', '0', 'error: --speed must be > 0, got 0'),
+    ('--waypoints', 'inf,2', 'error: --waypoints must be a finite number, got inf'),
+])
+def test_bad_numeric_flags_are_one_line_errors(tmp_path, capsys, flag, value, message):
+    args = ['--out', str(tmp_path / 'x.bag'), '--truth', str(tmp_path / 'x.csv'), '--seed', '1']
+    assert sb.main(args + [flag, value]) == 2
+    assert capsys.readouterr().err.splitlines() == [message]
+    assert not (tmp_path / 'x.bag').exists()

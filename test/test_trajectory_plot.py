@@ -82,3 +82,14 @@ def test_bad_input_is_one_error_line(tmp_path, capsys, args, message):
     assert main([a.format(csv=csv_path) for a in args]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith('error: ') and message in err[0]
+
+
+def test_out_folder_or_name_without_extension_prints_the_file_written(tmp_path, capsys):
+    csv_path = _estimate_csv(tmp_path / 'run.csv')
+    folder = tmp_path / 'figures'
+    folder.mkdir()
+    for out, written in ((str(folder), folder / 'run.png'), (str(tmp_path / 'plot'), tmp_path / 'plot.png')):
+        assert main([csv_path, '--out', out]) == 0
+        assert capsys.readouterr().out.strip() == str(written)
+        assert written.is_file()
+    assert png_path('a/run.csv', 'b.PNG') == 'b.PNG'

@@ -313,6 +313,29 @@ def _point(text):
     return x, y
 
 
+# Each numeric flag's allowed range: (flag, lowest, highest, lowest allowed itself).
+FLAG_RANGES = (('speed', 0.0, math.inf, False), ('odom_scale', 0.0, math.inf, False),
+               ('heading_bias', -math.inf, math.inf, True), ('odom_noise', 0.0, math.inf, True),
+               ('fov', 0.0, 360.0, False), ('max_range', 0.0, math.inf, False),
+               ('range_noise', 0.0, math.inf, True), ('bearing_noise', 0.0, math.inf, True),
+               ('miss', 0.0, 1.0, True), ('blur', 0.0, 1.0, True), ('latency', 0.0, math.inf, True))
+
+
+def check_flags(args):
+    """SyntheticError naming the first numeric flag that is NaN, infinite or out of its range."""
+    values = [('start', v) for v in args.start] + [('waypoints', v) for p in args.waypoints for v in p]
+    values += [(name, getattr(args, name)) for name, _, _, _ in FLAG_RANGES]
+    for name, value in values:
+        if not math.isfinite(value):
+            raise SyntheticError('--%s must be a finite number, got %s' % (name.replace('_', '-'), value))
+    for name, low, high, closed in FLAG_RANGES:
+        value = getattr(args, name)
+        if value > high or value < low or (value == low and not closed):
+            raise SyntheticError('--%s must be %s %g%s, got %g' % (
+                name.replace('_', '-'), '>=' if closed else '>', low,
+                '' if math.isinf(high) else ' and <= %g' % high, value))
+
+
 def main(argv=None):
     d = DEFAULTS
     parser = argparse.ArgumentParser(
@@ -350,8 +373,7 @@ def main(argv=None):
         fov=math.radians(args.fov), max_range=args.max_range, range_noise=args.range_noise,
         bearing_noise=math.radians(args.bearing_noise), miss=args.miss, blur=args.blur, latency=args.latency)
     try:
-        if settings.speed <= 0:
-            raise SyntheticError('--speed must be positive')
+        check_flags(args)
         if args.seed < 0:
             raise SyntheticError('--seed must be >= 0, got %d' % args.seed)
         ids, xyz = tag_arrays(load_tags(args.tags))

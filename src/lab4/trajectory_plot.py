@@ -111,9 +111,15 @@ def plot_trajectory(out_png, estimate, tags=None, odometry=None, truth=None, ext
     return out_png
 
 
-def png_path(csv_path):
-    """The PNG beside a CSV: same folder, same stem."""
-    return os.path.splitext(csv_path)[0] + '.png'
+def png_path(csv_path, out=None):
+    """Where the figure goes: `out` as given, into it if it is a folder, with .png added if it
+    has another or no extension (matplotlib would add one and the printed name be wrong);
+    without `out`, beside the CSV with the same stem."""
+    if not out:
+        return os.path.splitext(csv_path)[0] + '.png'
+    if os.path.isdir(out):
+        return os.path.join(out, os.path.splitext(os.path.basename(csv_path))[0] + '.png')
+    return out if out.lower().endswith('.png') else out + '.png'
 
 
 def plot_run_files(csv_path, tags=None, odometry=None, truth_path=None, extent=None,
@@ -121,7 +127,7 @@ def plot_run_files(csv_path, tags=None, odometry=None, truth_path=None, extent=N
     """Read the estimate CSV (and truth CSV) and write the figure; return the PNG path."""
     estimate = read_columns(csv_path, ESTIMATE_COLUMNS)
     truth = read_columns(truth_path, TRUTH_COLUMNS) if truth_path else None
-    return plot_trajectory(out_png or png_path(csv_path), estimate, tags=tags, odometry=odometry,
+    return plot_trajectory(png_path(csv_path, out_png), estimate, tags=tags, odometry=odometry,
                            truth=truth, extent=extent, colour_by=colour_by)
 
 
@@ -165,7 +171,7 @@ def main(argv=None):
         print('error: %s' % err, file=sys.stderr)
         return 2
     except OSError as err:
-        print('error: cannot write %s: %s' % (args.out or png_path(args.estimate),
+        print('error: cannot write %s: %s' % (png_path(args.estimate, args.out),
                                               err.strerror or err), file=sys.stderr)
         return 2
     print(out)

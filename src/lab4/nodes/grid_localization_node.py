@@ -3,6 +3,7 @@
 Prints one line per step (lab4.console), writes the trajectory CSV as it goes (lab4.trajectory_log),
 publishes lab4/PoseEstimate on `estimate` and the rviz display (lab4.nodes.localization_display).
 """
+import os
 import sys
 import time
 
@@ -78,6 +79,10 @@ class GridLocalizationNode(object):
         say(summary_line(localizer.counts, residuals.summary(), time.time() - started - waited,
                          interrupted))
         if p.get('linger', False) and not rospy.is_shutdown():
+            if not os.environ.get('DISPLAY'):
+                # rviz:=true with no screen: rviz has already died, so there is nothing to wait for.
+                self._warn('rviz:=true but DISPLAY is not set, so rviz cannot show the run; exiting')
+                return 0
             say('# done; still publishing for rviz (Ctrl-C to quit)')
             rospy.spin()
         return 0

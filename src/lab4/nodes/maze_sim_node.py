@@ -29,6 +29,7 @@ from lab4.maze_sim import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_
 from lab4.maze_world import MazeError, load_world, resolve_start
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
 from lab4.nodes.maze_markers import MazeMarkers
+from lab4.nodes.ros_params import typed_param
 from lab4.nodes.ros_geometry import yaw_quaternion
 from lab4.srv import Step, StepResponse
 
@@ -58,18 +59,20 @@ class MazeSimNode(object):
             raise MazeError('rviz must be auto, true or false, not %r' % rospy.get_param('~rviz'))
         name = str(rospy.get_param('~world', '') or default_world(task))
         self.world = load_world(name)
-        seed = int(rospy.get_param('~seed', 0))
+        seed = typed_param('seed', 0)
+        if seed < 0:
+            raise MazeError('seed must be >= 0, not %d' % seed)
         pose = resolve_start(self.world, rospy.get_param('~start', 'random'), np.random.default_rng(seed))
-        max_time = float(rospy.get_param('~max_time', 0.0))
+        max_time = typed_param('max_time', 0.0)
         self.sim = MazeSimulation(self.world, pose, seed=seed, noise=rospy.get_param('~noise', 'default'),
                                   max_time=max_time if max_time > 0 else None)
-        self.rate = float(rospy.get_param('~rate', 1.0))
+        self.rate = typed_param('rate', 1.0)
         if self.rate < 0:
             raise MazeError('rate must be >= 0 (0 = as fast as possible), not %g' % self.rate)
-        self.wait_for_controller = bool(rospy.get_param('~wait_for_controller', False))
+        self.wait_for_controller = typed_param('wait_for_controller', False)
         self.frame = rospy.get_param('~frame_id', 'world')
         self.robot_frame = rospy.get_param('~robot_frame', 'base_link')
-        self.display_period = 1.0 / max(float(rospy.get_param('~display_rate', 10.0)), 1e-3)
+        self.display_period = 1.0 / max(typed_param('display_rate', 10.0), 1e-3)
         self.lock = threading.Lock()
         self.lockstep = False
         self.collisions_logged = 0

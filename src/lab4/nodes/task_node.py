@@ -15,6 +15,7 @@ from geometry_msgs.msg import Point
 
 from lab4.maze_world import MazeError, load_world
 from lab4.msg import CellProbabilities
+from lab4.nodes.ros_params import ParamError, typed_param
 from lab4.nodes.ros_robot import RosRobot
 from lab4.task_log import RunLog, TaskLogError, TaskReport
 
@@ -27,16 +28,9 @@ def output_path(param, filename):
 
 def settings_from_params(settings_type):
     """A settings namedtuple from the node's private parameters, each cast to its default's type."""
-    defaults, values = settings_type(), {}
-    for name in settings_type._fields:
-        default = getattr(defaults, name)
-        value = rospy.get_param('~' + name, default)
-        try:
-            values[name] = type(default)(value)
-        except (TypeError, ValueError):
-            raise MazeError('parameter %s: %r is not a %s' % (rospy.resolve_name('~' + name), value,
-                                                              type(default).__name__))
-    return settings_type(**values)
+    defaults = settings_type()
+    return settings_type(**{name: typed_param(name, getattr(defaults, name))
+                            for name in settings_type._fields})
 
 
 class TaskNode(TaskReport):
@@ -105,7 +99,7 @@ def main(node_type):
     rospy.init_node('task%d_controller' % node_type.task)
     try:
         node = node_type()
-    except (MazeError, TaskLogError) as err:
+    except (MazeError, ParamError, TaskLogError) as err:
         print('error: %s' % err, file=sys.stderr)
         sys.exit(2)
     except rospy.ROSException as err:   # no step service: the simulator stopped (its line says why) or never came

@@ -1,0 +1,38 @@
+"""src/lab4/nodes/ros_params.py, with the parameter server replaced by a dict."""
+import pytest
+import rospy
+
+from lab4.nodes.ros_params import ParamError, typed_param
+
+
+@pytest.fixture
+def params(monkeypatch):
+    values = {}
+    monkeypatch.setattr(rospy, 'get_param', lambda name, default: values.get(name, default))
+    monkeypatch.setattr(rospy, 'resolve_name', lambda name: '/maze_sim/' + name.lstrip('~'))
+    return values
+
+
+@pytest.mark.parametrize('value, default, expected', [
+    (None, 1.0, 1.0), ('2.5', 1.0, 2.5), (3, 1.0, 3.0), (4.0, 0, 4), ('7', 0, 7),
+    ('True', False, True), ('false', True, False), (True, False, True), (5, 'x', '5'),
+])
+def test_values_cast_to_the_default_type(params, value, default, expected):
+    if value is not None:
+        params['~p'] = value
+    got = typed_param('p', default)
+    assert got == expected and type(got) is type(default)
+
+
+@pytest.mark.parametrize('value, default, message', [
+    ('fast', 1.0, 'parameter /maze_sim/rate must be a finite number, got \'fast\''),
+    (float('nan'), 1.0, 'parameter /maze_sim/rate must be a finite number, got nan'),
+    (2.5, 0, 'parameter /maze_sim/rate must be a whole number, got 2.5'),
+    ('yes', False, 'parameter /maze_sim/rate must be true or false, got \'yes\''),
+    (1, False, 'parameter /maze_sim/rate must be true or false, got 1'),
+])
+def test_wrong_kinds_name_the_parameter(params, value, default, message):
+    params['~rate'] = value
+    with pytest.raises(ParamError) as err:
+        typed_param('rate', default)
+    assert str(err.value) == message
