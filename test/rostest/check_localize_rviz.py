@@ -25,9 +25,10 @@ MIN_PIXELS = 50
 
 def start_xvfb(log):
     """Xvfb on a display number it picks itself (-displayfd: no race with other tests);
-    returns (process, ':N')."""
-    xvfb = subprocess.Popen(['Xvfb', '-displayfd', '1', '-screen', '0', '1280x1024x24',
-                             '-nolisten', 'tcp'], stdout=subprocess.PIPE, stderr=log)
+    returns (process, ':N'). -noreset: a screenshot taken before a slow rviz connects would
+    otherwise be the last client to leave, and the server reset breaks rviz's connection."""
+    xvfb = subprocess.Popen(['Xvfb', '-displayfd', '1', '-noreset', '-screen', '0',
+                             '1280x1024x24', '-nolisten', 'tcp'], stdout=subprocess.PIPE, stderr=log)
     number = xvfb.stdout.readline().decode().strip()
     return xvfb, ':%s' % number if number.isdigit() else None
 
