@@ -114,3 +114,31 @@ def test_heading_tracker_follows_the_encoders_and_the_compass(task1):
         tracker.update()
     assert abs(angle_diff(tracker.heading, math.degrees(robot.sim.theta))) < 0.5
     assert tracker.distance == pytest.approx(0.0, abs=1e-9)
+
+
+class NoLidar(object):
+    """A robot whose lidar must not be read: Task 1 moves on encoders and compass only."""
+
+    def __init__(self, robot):
+        self._robot = robot
+
+    def get_lidar_range_image(self):
+        raise AssertionError('the lidar was read')
+
+    def __getattr__(self, name):
+        return getattr(self._robot, name)
+
+
+@pytest.mark.parametrize('noise, bound', [('default', 0.01), ('noisy', 0.1)])
+def test_encoders_and_compass_only_tour(task1, noise, bound):
+    robot = robot_in(task1, 21, noise=noise, seed=4)
+    nav = CellNavigator(NoLidar(robot), lidar=False)
+    cell, worst = 21, 0.0
+    for d in 'NNNNESSSSENNNNESSSSENNNN':      # Task 1's lawnmower over the 5x5: every cell once
+        nav.move(d)
+        cell = task1.neighbour(cell, d)
+        cx, cy = task1.cell_center(cell)
+        worst = max(worst, math.hypot(robot.sim.x - cx, robot.sim.y - cy))
+    assert cell == 5
+    assert worst < bound
+    assert robot.get_collision_count() == 0

@@ -3,12 +3,13 @@
 The heading is the encoder odometry anchored to the compass (`HeadingTracker`): the encoders give
 smooth sub-degree relative rotation, the compass (whole degrees, maybe noisy) removes their drift.
 Turns and drives run at full wheel speed and brake on a deceleration ramp, the last step sized so
-the motion ends on its target. A drive holds its compass heading and, when a wall lies ahead, ends
-where the forward lidar says the cell centre is: that resets encoder slip every move, so position
-errors cannot build up along a run.
+the motion ends on its target. A drive holds its compass heading and, with `lidar=True` (Task 2's
+navigator) and a wall ahead, ends where the forward lidar says the cell centre is: that resets
+encoder slip every move, so position errors cannot build up along a run. With `lidar=False`
+(Task 1: encoders and compass only) a drive ends on the encoder distance.
 
 API used by both maze controllers:
-    nav = CellNavigator(robot, cell_size)
+    nav = CellNavigator(robot, cell_size, lidar=True)
     nav.turn_to('N')                      # or a compass heading in degrees
     nav.rotate(360, on_step=f)            # relative, f(nav) -> True stops early
     nav.move('E', cells=1, on_cell=g)     # turn, drive; g(k) at each centre passed, the last one stopped
@@ -100,8 +101,10 @@ class HeadingTracker(object):
 class CellNavigator(object):
     """Turns and cell moves over a FairisRobot; every call returns with the robot stopped."""
 
-    def __init__(self, robot, cell_size=1.0, params=DEFAULT_MOTION, wall_width=DEFAULT_WALL_WIDTH):
+    def __init__(self, robot, cell_size=1.0, params=DEFAULT_MOTION, wall_width=DEFAULT_WALL_WIDTH,
+                 lidar=True):
         self.robot, self.cell_size, self.params = robot, float(cell_size), params
+        self.lidar = lidar
         self.dt = robot.timestep / 1000.0
         self.tracker = HeadingTracker(robot, params.compass_gain)
         # Distance from a cell centre to the face of a wall on that cell's edge.
@@ -164,10 +167,10 @@ class CellNavigator(object):
 
     def drive(self, distance, on_cell=None):
         """Drive `distance` m forward holding the target heading; on_cell(k) each time the robot
-        passes the k-th whole cell (k = 1, 2, ...) before the end; stops at the end. Raises
-        BlockedMove, without moving, when the forward lidar sees an obstacle in the way (the
-        controller's idea of where it is must be wrong)."""
-        ahead = self.front_range()
+        passes the k-th whole cell (k = 1, 2, ...) before the end; stops at the end. With the
+        lidar, raises BlockedMove, without moving, when the forward lidar sees an obstacle in the
+        way (the controller's idea of where it is must be wrong)."""
+        ahead = self.front_range() if self.lidar else math.inf
         if ahead < distance + self.params.clearance:
             raise BlockedMove('obstacle %.2f m ahead, drive needs %.2f m'
                               % (ahead, distance + self.params.clearance))
@@ -175,7 +178,7 @@ class CellNavigator(object):
         target, fixes, passed = distance, [], 0
         while True:
             travelled = self.tracker.distance - start
-            if target - travelled <= self.params.snap_window:
+            if self.lidar and target - travelled <= self.params.snap_window:
                 fix = self._lidar_remaining(target - travelled)
                 if fix is not None:
                     fixes.append(travelled + fix)

@@ -15,7 +15,7 @@ from collections import namedtuple
 import numpy as np
 
 from lab4.cell_filter import best_cells
-from lab4.cell_navigation import HEADINGS, BlockedMove, CellNavigator, SimulationEnded, angle_diff
+from lab4.cell_navigation import HEADINGS, CellNavigator, SimulationEnded, angle_diff
 from lab4.coverage_planner import direction_between, plan_coverage
 from lab4.landmark_model import DEFAULT_SIGMA, cell_landmark_distances, cell_probabilities
 from lab4.landmark_sensing import SOURCES, LandmarkScan, rotation_to_see
@@ -107,7 +107,7 @@ def landmark_names(world):
 class Task1Controller(object):
     """Runs Task 1 on a FairisRobot in `world` (its map), sending output to a TaskReport."""
 
-    def __init__(self, robot, world, report=None, settings=Task1Settings(), navigator=None):
+    def __init__(self, robot, world, report=None, settings=Task1Settings()):
         if not world.landmarks:
             raise ValueError('%s has no landmarks: Task 1 localizes by landmarks' % world.name)
         if settings.distance_source not in SOURCES:
@@ -118,7 +118,8 @@ class Task1Controller(object):
         self.robot, self.world = robot, world
         self.report = report or TaskReport()
         self.settings = settings
-        self.navigator = navigator or CellNavigator(robot, world.cell_size)
+        # Motion on encoders and compass only, as the lab asks: the lidar never ends a drive.
+        self.navigator = CellNavigator(robot, world.cell_size, lidar=False)
         self.distances = cell_landmark_distances(world)
         self.names = landmark_names(world)
         self.entries, self.visited = [], []
@@ -141,13 +142,7 @@ class Task1Controller(object):
                         break
                 direction = direction_between(self.world, plan[0], plan[1])
                 following = plan[2] if len(plan) > 2 else None
-                try:
-                    self.navigator.move(direction)
-                except BlockedMove:
-                    # Not where it believed: measure again here and plan from the new estimate.
-                    plan = []
-                    cell = self._enter(None, None)
-                    continue
+                self.navigator.move(direction)
                 plan = plan[1:]
                 cell = self._enter(plan[0], direction_between(self.world, plan[0], following)
                                    if following is not None else None)
