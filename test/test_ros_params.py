@@ -2,7 +2,7 @@
 import pytest
 import rospy
 
-from lab4.nodes.ros_params import ParamError, typed_param
+from lab4.nodes.ros_params import ParamError, typed_param, user_path
 
 
 @pytest.fixture
@@ -36,3 +36,13 @@ def test_wrong_kinds_name_the_parameter(params, value, default, message):
     with pytest.raises(ParamError) as err:
         typed_param('rate', default)
     assert str(err.value) == message
+
+
+def test_relative_paths_are_taken_from_the_launch_directory(params, monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv('HOME', '/home/student')
+    assert user_path('data/run.bag') == str(tmp_path / 'data' / 'run.bag')       # rosrun
+    assert user_path('') == '' and user_path('/abs/x.bag') == '/abs/x.bag'
+    assert user_path('~/x.csv') == '/home/student/x.csv'
+    params['~launch_dir'] = '/work/main'                                         # roslaunch
+    assert user_path('../shared/data/lab4.bag') == '/work/shared/data/lab4.bag'

@@ -1,5 +1,7 @@
-"""Typed private parameters: a value of the wrong kind is an error line naming the parameter."""
+"""Private parameters as the user meant them: typed values (a value of the wrong kind is an error
+line naming the parameter) and file paths relative to where roslaunch was typed."""
 import math
+import os
 
 import rospy
 
@@ -33,3 +35,14 @@ def typed_param(name, default):
             type(default), 'a ' + type(default).__name__)
         raise ParamError('parameter %s must be %s, got %r'
                          % (rospy.resolve_name('~' + name), kind, value))
+
+
+def user_path(path):
+    """A file named by the user, as they meant it: roslaunch runs nodes in ROS_HOME, so a relative
+    path is taken from ~launch_dir (the launch files set it to $PWD, where roslaunch was typed),
+    else from the current directory (rosrun). `~` is expanded; an empty path stays empty."""
+    path = os.path.expanduser(str(path or ''))
+    if not path or os.path.isabs(path):
+        return path
+    base = str(rospy.get_param('~launch_dir', '') or '') or os.getcwd()
+    return os.path.normpath(os.path.join(base, path))
