@@ -23,12 +23,21 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>genpy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <!-- test/rostest/localize_rviz.test: a virtual X display and ImageMagick's `import`. -->
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
 </package>

@@ -52,6 +52,9 @@ progress_percent: 10
 # Before the first step, wait (at most 30 s) until this many nodes subscribe to `estimate`:
 # a test or recorder that must see every step sets it; 0 = start at once.
 wait_for_subscribers: 0
+# With rviz (localize.launch's watch_node, set when it starts rviz) the node stays up after the
+# bag while rviz runs; rviz gets this many seconds from the node's start to come up.
+watch_grace: 30.0
 
 # rviz display (README "Watching it in rviz / plots"). Throttles, in seconds of bag time (a
 # real-time replay) and of wall time (a flat-out run): the pose, tf and detection rays at most

@@ -8,7 +8,8 @@
   <arg name="rate" default="0"/>
   <!-- auto: rviz when a display is available. -->
   <arg name="rviz" default="auto"/>
-  <!-- With rviz the node stays up after the bag so the final state stays on screen. -->
+  <!-- With rviz the node stays up after the bag, while rviz runs, so the final state stays on
+       screen: closing rviz ends the run. -->
   <!-- arg() turns "true"/"false" into booleans, hence str().lower(). -->
   <arg name="show_rviz" value="$(eval str(arg('rviz')).lower() == 'true' or (arg('rviz') == 'auto' and optenv('DISPLAY', '') != ''))"/>
 
@@ -21,8 +22,12 @@
     <param name="tags" value="$(arg tags)"/>
     <param name="output" value="$(arg output)"/>
     <param name="initial_pose" value="$(arg initial_pose)"/>
-    <param name="rate" value="$(arg rate)" type="double"/>
+    <!-- Untyped: the node checks it and says what is wrong in one line. -->
+    <param name="rate" value="$(arg rate)"/>
     <param name="linger" value="$(arg show_rviz)"/>
+    <param if="$(arg show_rviz)" name="watch_node" value="rviz"/>
+    <!-- Relative bag, tags and output paths are taken from where roslaunch was typed. -->
+    <param name="launch_dir" value="$(optenv PWD)"/>
     <param name="rviz" value="$(arg rviz)" type="str"/>
     <!-- Without data/lab4.bag the default run uses the package's synthetic bag. -->
     <param name="default_bag" value="$(find lab4)/data/lab4.bag"/>
@@ -32,7 +37,7 @@
   </node>
 
   <!-- rviz with the shipped view (README "Watching it in rviz / plots"). Not required: without a
-       usable display rviz exits and the run goes on. -->
+       usable display rviz exits and the run goes on. Its name is the node's watch_node. -->
   <node if="$(arg show_rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find lab4)/config/localize.rviz"/>
 </launch>

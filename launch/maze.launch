@@ -18,6 +18,8 @@
   <node pkg="lab4" type="maze_simulator" name="maze_sim" output="screen" required="true"
         launch-prefix="$(find lab4)/scripts/repeat_last_line --on-failure-only">
     <param name="world" value="$(arg world_used)"/>
+    <!-- Nodes run in ROS_HOME: relative world and output paths are taken from here (ros_params.user_path). -->
+    <param name="launch_dir" value="$(optenv PWD)"/>
     <param name="start" type="str" value="$(arg start)"/>
     <param name="task" type="str" value="$(arg task)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -33,10 +35,12 @@
   <node if="$(eval str(arg('task')) == '1')" pkg="lab4" type="task1_controller" name="task1_controller"
         output="screen" required="true" launch-prefix="$(find lab4)/scripts/repeat_last_line">
     <param name="world" value="$(arg world_used)"/>
+    <param name="launch_dir" value="$(optenv PWD)"/>
   </node>
   <node if="$(eval str(arg('task')) == '2')" pkg="lab4" type="task2_controller" name="task2_controller"
         output="screen" required="true" launch-prefix="$(find lab4)/scripts/repeat_last_line">
     <param name="world" value="$(arg world_used)"/>
+    <param name="launch_dir" value="$(optenv PWD)"/>
   </node>
 
   <node if="$(eval arg('rviz') == 'true' or (arg('rviz') == 'auto' and optenv('DISPLAY', '') != ''))"

@@ -5,5 +5,7 @@
   <env name="PATH" value="/usr/bin:$(env PATH)"/>
   <node pkg="lab4" type="tag_frames" name="tag_frames" output="screen" required="true">
     <param name="bag" value="$(arg bag)"/>
+    <!-- A relative bag path is taken from where roslaunch was typed. -->
+    <param name="launch_dir" value="$(optenv PWD)"/>
   </node>
 </launch>

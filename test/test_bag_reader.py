@@ -111,3 +111,44 @@ def test_non_finite_values_are_skipped_and_counted(tmp_path):
                for v in ((e.stamp, e.x, e.y, e.yaw) if isinstance(e, OdomEvent)
                          else [e.stamp] + [c for tag in e.tags for c in tag]))
     assert '2 non-finite values skipped' in stream.summary()
+
+
+def _tags_only(src, dst):
+    """Copy the bag at `src` to `dst` without its /odom messages."""
+    import rosbag
+    with rosbag.Bag(src) as bag_in, rosbag.Bag(dst, 'w') as bag_out:
+        for topic, msg, t, header in bag_in.read_messages(topics=['/tag_detections'],
+                                                          return_connection_header=True):
+            bag_out.write(topic, msg, t, connection_header=header)
+
+
+def test_a_topic_of_none_is_neither_required_nor_read(tmp_path):
+    tags_only = str(tmp_path / 'tags_only.bag')
+    _tags_only(SYNTHETIC_BAG, tags_only)
+    with pytest.raises(BagError, match='has no topic /odom'):
+        read_bag(tags_only)
+    stream = read_bag(tags_only, odom_topic=None)
+    clean = read_bag(SYNTHETIC_BAG)
+    assert all(isinstance(e, TagEvent) for e in stream.events)
+    assert stream.counts['tag_events'] == clean.counts['tag_events'] > 0
+    assert stream.summary().startswith('read tags_only.bag: %d /tag_detections messages'
+                                       % clean.counts['tag_arrays'])
+    odometry = read_bag(SYNTHETIC_BAG, tag_topic=None)
+    assert all(isinstance(e, OdomEvent) for e in odometry.events)
+    assert len(odometry.events) == clean.counts['odom']
+    assert '/tag_detections' not in odometry.summary()
+
+
+@pytest.mark.parametrize('topics, message', [
+    (dict(odom_topic=5), 'the odometry topic (odom_topic) must be a topic name such as /odom, '
+                         'got 5'),
+    (dict(tag_topic=True), 'the detection topic (tag_topic) must be a topic name such as '
+                           '/tag_detections, got True'),
+    (dict(odom_topic=''), "the odometry topic (odom_topic) must be a topic name such as /odom, "
+                          "got ''"),
+])
+def test_a_topic_that_is_not_a_name_is_a_bag_error(topics, message):
+    # rosrun lab4 grid_localization _odom_topic:=5 hands over an int.
+    with pytest.raises(BagError) as err:
+        read_bag(SYNTHETIC_BAG, **topics)
+    assert str(err.value) == message

@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from lab4.collision import ROBOT_RADIUS, Collider, clearance
+from lab4.collision import ROBOT_RADIUS, Collider, clearance, footprint_overlaps, obstacle_gaps
 from lab4.maze_world import load_world
 
 
@@ -54,3 +54,23 @@ def test_overlapping_robot_may_only_back_out(task1):
     y0 = 2.45
     assert c.move(0.0, y0, 0.0, y0 + 0.01)[1] == y0          # deeper: refused
     assert c.move(0.0, y0, 0.0, y0 - 0.01)[1] == y0 - 0.01   # out: allowed
+
+
+def test_obstacle_gaps_per_wall_and_landmark(task1):
+    c = Collider(task1)
+    walls, landmarks = obstacle_gaps(2.0, 2.0, c.frames, c.circles)
+    assert len(walls) == len(task1.walls) and len(landmarks) == len(task1.landmarks)
+    assert min(walls.min(), landmarks.min()) == clearance(2.0, 2.0, c.frames, c.circles)
+    ne = [i for i, l in enumerate(task1.landmarks) if (l.x, l.y) == (2.5, 2.5)][0]
+    assert landmarks[ne] == pytest.approx(math.hypot(0.5, 0.5) - 0.25)
+    assert sorted(walls)[:2] == pytest.approx([0.5 - 0.006, 0.5 - 0.006])   # the N and E walls
+
+
+def test_footprint_overlaps_names_the_obstacles(task1):
+    assert footprint_overlaps(task1, 0.0, 0.0) == ([], [])
+    north = [i for i, w in enumerate(task1.walls) if w.y1 == w.y2 == 2.5]
+    assert footprint_overlaps(task1, 0.0, 2.4) == (north, [])
+    walls, landmarks = footprint_overlaps(task1, 2.3, 2.3)
+    assert walls == [] and [task1.landmarks[i][:2] for i in landmarks] == [(2.5, 2.5)]
+    # a smaller robot fits where the default one does not
+    assert footprint_overlaps(task1, 0.0, 2.4, radius=0.05) == ([], [])

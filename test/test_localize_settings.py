@@ -4,7 +4,7 @@ import pytest
 
 from lab4.grid_filter import GridFilter
 from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
-                                    make_grid, optional_number, rviz_choice)
+                                    make_grid, non_negative, optional_number, rviz_choice)
 
 
 def test_defaults_are_the_spec_values():
@@ -37,6 +37,22 @@ def test_optional_numbers_of_the_node():
     for value in ('abc', float('nan'), None, True):
         with pytest.raises(SettingsError, match='parameter rate must be a finite number'):
             optional_number({'rate': value}, 'rate', 0.0)
+
+
+def test_rate_must_not_be_negative():
+    # roslaunch hands rate:=1 over as an int, rate:=0.5 as a float, rate:=fast as a string.
+    meaning = '0 = as fast as possible'
+    assert non_negative({'rate': 1}, 'rate', 0.0, meaning) == 1.0
+    assert non_negative({'rate': 0.5}, 'rate', 0.0, meaning) == 0.5
+    assert non_negative({}, 'rate', 0.0, meaning) == 0.0
+    with pytest.raises(SettingsError) as err:
+        non_negative({'rate': -1}, 'rate', 0.0, meaning)
+    assert str(err.value) == 'rate must be >= 0 (0 = as fast as possible), got -1'
+    with pytest.raises(SettingsError, match="parameter rate must be a finite number, got 'fast'"):
+        non_negative({'rate': 'fast'}, 'rate', 0.0, meaning)
+    with pytest.raises(SettingsError) as err:
+        non_negative({'watch_grace': -2.5}, 'watch_grace', 30.0)
+    assert str(err.value) == 'watch_grace must be >= 0, got -2.5'
 
 
 def test_rviz_choice():

@@ -4,8 +4,10 @@ import os
 import numpy as np
 import pytest
 
-from lab4.maze_world import (MazeError, load_fairis_xml, load_world, package_worlds,
-                             parse_fairis_xml, resolve_start)
+from lab4.collision import ROBOT_RADIUS
+from lab4.maze_world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, is_world_path,
+                             load_fairis_xml, load_world, package_worlds, parse_fairis_xml,
+                             parse_world_yaml, resolve_start)
 
 SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
               '11:1000 12:0101 13:0101 14:0101 15:0110 16:1000 17:0101 18:0101 19:0101 20:0010 '
@@ -74,6 +76,34 @@ def test_malformed_files_give_clear_errors(text, message):
         parse_fairis_xml(text, name='bad.xml')
 
 
+BOX = ('<wall x1="0" y1="0" x2="2" y2="0"/><wall x1="0" y1="1" x2="2" y2="1"/>'
+       '<wall x1="0" y1="0" x2="0" y2="1"/><wall x1="2" y1="0" x2="2" y2="1"/>')
+
+
+@pytest.mark.parametrize('extra, message', [
+    ('<wall x1="1" y1="0" x2="1" y2="1" width="-1"/>', r'wall #5 \(1, 0\)-\(1, 1\) has width -1; it must be > 0'),
+    ('<wall x1="1" y1="0" x2="1" y2="1" width="0"/>', 'wall #5 .* has width 0; it must be > 0'),
+    ('<wall x1="1" y1="0.5" x2="1" y2="0.5"/>', r'wall #5 \(1, 0.5\)-\(1, 0.5\) has zero length'),
+    ('<wall x1="0" y1="0" x2="1e6" y2="0"/>', 'the walls span 1e\\+06 x 1 m, more than the 100 x 100 cells'),
+])
+def test_degenerate_walls_and_huge_arenas_are_one_line_errors(extra, message):
+    parse_fairis_xml('<world>%s</world>' % BOX)       # the box alone is fine
+    with pytest.raises(MazeError, match='^bad.xml: ' + message) as err:
+        parse_fairis_xml('<world>%s%s</world>' % (BOX, extra), name='bad.xml')
+    assert '\n' not in str(err.value)
+
+
+def test_the_size_limit_is_inclusive_and_cell_size_must_be_positive():
+    n = MAX_CELLS_PER_SIDE
+    square = [[0, 0, n, 0], [0, n, n, n], [0, 0, 0, n], [n, 0, n, n]]
+    assert parse_world_yaml(str({'walls': square})).n_cells == n * n
+    wider = square + [[n, 0, n + 1, 0]]
+    with pytest.raises(MazeError, match='101 x 100 m, more than'):
+        parse_world_yaml(str({'walls': wider}))
+    with pytest.raises(MazeError, match='cell size 0 m; it must be > 0'):
+        parse_world_yaml(str({'walls': square, 'cell_size': 0}))
+
+
 def test_missing_start_list_is_an_error_only_when_needed(maze7):
     text = '<world><wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/></world>'
     world = parse_fairis_xml(text, name='nostart.xml')
@@ -138,3 +168,49 @@ def test_start_outside_the_arena_and_empty_start_list():
     with pytest.raises(MazeError, match='no start positions'):
         resolve_start(empty, 'random', np.random.default_rng(0))
     assert resolve_start(empty, 'cell:1', np.random.default_rng(0)) == (0.5, 0.5, math.pi / 2)
+
+
+def test_check_start_rejects_a_footprint_on_a_wall_or_a_landmark():
+    world = load_world('task1')        # open 5x5, cylinders of radius 0.25 at the corners
+    face = 2.5 - 0.006                 # the north wall's face
+    assert check_start(world, StartPose(0.0, face - ROBOT_RADIUS - 1e-9, 0.0))   # just clear
+    with pytest.raises(MazeError) as err:
+        check_start(world, StartPose(0.0, face - ROBOT_RADIUS + 0.01, 0.0))
+    assert str(err.value) == ('task1: start (0, 2.384) overlaps wall #3 (2.5, 2.5)-(-2.5, 2.5) '
+                              '(the robot is a disc of radius 0.12 m)')
+    with pytest.raises(MazeError, match=r'start \(-2.3, 2.3\) overlaps landmark #1 at \(-2.5, 2.5\) '):
+        check_start(world, StartPose(-2.3, 2.3, 0.0))
+    with pytest.raises(MazeError, match=r'start \(-2.4, 2.4\) overlaps wall #1 .*, wall #3 .*, landmark #1'):
+        check_start(world, StartPose(-2.4, 2.4, 0.0))
+    with pytest.raises(MazeError, match='outside the arena'):
+        check_start(world, StartPose(2.5, 0.0, 0.0))
+
+
+def test_resolve_start_applies_check_start_to_every_kind_of_start():
+    text = ('<world>%s<landmark x="0.5" y="0.5" height="1" red="1" green="0" blue="0"/>'
+            '<startPositions><pos x="1.5" y="0.9" theta="0"/></startPositions></world>' % BOX)
+    world = parse_fairis_xml(text, name='lm.xml')
+    rng = np.random.default_rng(0)
+    for spec, message in (('index:0', r'start \(1.5, 0.9\) overlaps wall #2'),
+                          ('random', r'start \(1.5, 0.9\) overlaps wall #2'),
+                          ('cell:2', r'start \(1.5, 0.9\) overlaps wall #2'),
+                          ('cell:1', r'start \(0.5, 0.5\) overlaps landmark #1')):
+        with pytest.raises(MazeError, match='^lm.xml: ' + message):
+            resolve_start(world, spec, rng)
+
+
+@pytest.mark.parametrize('name', ['task1', 'task2'])
+def test_every_course_start_and_cell_centre_is_a_valid_start(name):
+    world = load_world(name)
+    for pose in world.starts:
+        assert check_start(world, pose) == pose
+    for x, y in world.cell_centers():
+        check_start(world, StartPose(x, y, 0.0))
+
+
+def test_is_world_path_tells_files_from_package_world_names(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert not is_world_path('task1') and not is_world_path('mymaze')
+    assert is_world_path('maze7.xml') and is_world_path('w.yaml') and is_world_path('../x/mymaze')
+    (tmp_path / 'mymaze').write_text('walls: [[0, 0, 1, 0], [0, 1, 1, 1]]\n')
+    assert load_world('mymaze').n_cells == 1       # a bare name that is a file here is a path

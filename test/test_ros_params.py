@@ -2,7 +2,7 @@
 import pytest
 import rospy
 
-from lab4.nodes.ros_params import ParamError, typed_param, user_path
+from lab4.nodes.ros_params import ParamError, typed_param, user_path, user_world
 
 
 @pytest.fixture
@@ -46,3 +46,17 @@ def test_relative_paths_are_taken_from_the_launch_directory(params, monkeypatch,
     assert user_path('~/x.csv') == '/home/student/x.csv'
     params['~launch_dir'] = '/work/main'                                         # roslaunch
     assert user_path('../shared/data/lab4.bag') == '/work/shared/data/lab4.bag'
+
+
+def test_world_paths_are_taken_from_the_launch_directory_and_names_stay(params, monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)                       # roslaunch runs the nodes in ROS_HOME
+    (tmp_path / 'task1').write_text('a file that only ROS_HOME has')
+    launch_dir = tmp_path / 'user'
+    launch_dir.mkdir()
+    (launch_dir / 'mymaze').write_text('walls: []\n')
+    params['~launch_dir'] = str(launch_dir)
+    assert user_world('task1') == 'task1' and user_world('task2') == 'task2'
+    assert user_world('../shared/data/fairis/maze7.xml') == str(tmp_path / 'shared' / 'data' / 'fairis' / 'maze7.xml')
+    assert user_world('worlds/w.yaml') == str(launch_dir / 'worlds' / 'w.yaml')
+    assert user_world('/abs/maze8.xml') == '/abs/maze8.xml'
+    assert user_world('mymaze') == str(launch_dir / 'mymaze')    # an existing file in launch_dir

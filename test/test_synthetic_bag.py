@@ -197,8 +197,27 @@ def test_bad_tag_maps(tmp_path, capsys):
 
 def test_unfinished_path_is_an_error(tmp_path, capsys):
     args = ['--out', str(tmp_path / 'x.bag'), '--truth', str(tmp_path / 'x.csv'), '--seed', '1']
-    assert sb.main(args + ['--waypoints', '500,500']) == 2
+    # Far inside a large enough area: too far to drive in max_duration.
+    assert sb.main(args + ['--area', '0', '1000', '0', '1000', '--waypoints', '500,500']) == 2
     assert capsys.readouterr().err.startswith('error: the path is not finished')
+
+
+@pytest.mark.parametrize('flags, message', [
+    (['--start', '50', '50', '0'], 'error: --start point (50, 50) is outside the area x 0..10, '
+                                   'y 0..8 m (--area)'),
+    (['--waypoints', '2,2', '20,20'], 'error: --waypoints point (20, 20) is outside the area '
+                                      'x 0..10, y 0..8 m (--area)'),
+    (['--area', '0', '4', '0', '4', '--waypoints', '3,5'],
+     'error: --waypoints point (3, 5) is outside the area x 0..4, y 0..4 m (--area)'),
+    (['--area', '5', '0', '0', '8'], 'error: --area must be X_MIN X_MAX Y_MIN Y_MAX with '
+                                     'X_MIN < X_MAX and Y_MIN < Y_MAX, got 5 0 0 8'),
+    (['--area', '0', 'nan', '0', '8'], 'error: --area must be a finite number, got nan'),
+])
+def test_path_outside_the_area_is_one_line_error(tmp_path, capsys, flags, message):
+    args = ['--out', str(tmp_path / 'x.bag'), '--truth', str(tmp_path / 'x.csv'), '--seed', '1']
+    assert sb.main(args + flags) == 2
+    assert capsys.readouterr().err.splitlines() == [message]
+    assert not (tmp_path / 'x.bag').exists()
 
 
 def test_negative_seed_is_an_error(tmp_path, capsys):

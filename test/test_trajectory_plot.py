@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from lab4.tag_map import load_tags
-from lab4.trajectory_plot import main, plot_run_files, png_path
+from lab4.trajectory_plot import (main, plot_run_files, png_path, read_run_file, run_file_path,
+                                  write_run_file)
 from lab4.trajectory_score import TRUTH_COLUMNS, read_columns
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'data')
@@ -67,6 +68,68 @@ def test_command_draws_odometry_from_the_bag(tmp_path, capsys):
     no_bag = str(tmp_path / 'no_bag.png')
     assert main([csv_path, '--out', no_bag]) == 0
     assert _pixels(no_bag, RED) == 0
+    # Without a run file beside the CSV, one '#' line says what the figure lacks.
+    assert capsys.readouterr().err.splitlines() == [
+        '# no run file %s: plotted without tags and the odometry-only path'
+        % run_file_path(csv_path)]
+
+
+def test_run_file_round_trip(tmp_path):
+    csv_path = str(tmp_path / 'run.csv')
+    path = write_run_file(csv_path, BAG, TAGS, (1.65, 0.15, 90), (0, 10.0, 0, 8), '/odom')
+    assert path == str(tmp_path / 'run.run.yaml')
+    assert read_run_file(csv_path) == (dict(bag=BAG, tags=TAGS, odom_topic='/odom',
+                                            start=(1.65, 0.15, 90.0),
+                                            extent=(0.0, 10.0, 0.0, 8.0)), None)
+
+
+def test_run_file_gives_what_the_flags_do_not(tmp_path, capsys):
+    csv_path = _estimate_csv(tmp_path / 'run.csv')
+    write_run_file(csv_path, BAG, TAGS, (1.65, 0.15, 90.0), (0.0, 10.0, 0.0, 8.0), '/odom')
+    from_file = str(tmp_path / 'from_file.png')
+    flags = str(tmp_path / 'flags.png')
+    assert main([csv_path, '--out', from_file]) == 0
+    assert main([csv_path, '--tags', TAGS, '--bag', BAG, '--out', flags]) == 0
+    assert not capsys.readouterr().err
+    assert _pixels(from_file, ORANGE) > 100 and _pixels(from_file, RED) > 100
+    assert _pixels(from_file, ORANGE) == _pixels(flags, ORANGE)
+    assert _pixels(from_file, RED) == _pixels(flags, RED)
+    # Flags win: another start moves the odometry-only path.
+    moved = str(tmp_path / 'moved.png')
+    assert main([csv_path, '--start', '4', '2', '0', '--out', moved]) == 0
+    import matplotlib.image
+    assert not np.array_equal(matplotlib.image.imread(moved), matplotlib.image.imread(from_file))
+
+
+def test_run_file_naming_files_that_are_gone(tmp_path, capsys):
+    csv_path = _estimate_csv(tmp_path / 'run.csv')
+    gone_bag, gone_tags = str(tmp_path / 'gone.bag'), str(tmp_path / 'gone.csv')
+    write_run_file(csv_path, gone_bag, TAGS, (1.65, 0.15, 90.0), (0.0, 10.0, 0.0, 8.0), '/odom')
+    out = str(tmp_path / 'partial.png')
+    assert main([csv_path, '--out', out]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        '# run file %s names files that no longer exist: bag %s: plotted without the '
+        'odometry-only path' % (run_file_path(csv_path), gone_bag)]
+    assert _pixels(out, ORANGE) > 100 and _pixels(out, RED) == 0
+    # A flag for the missing file says nothing more.
+    assert main([csv_path, '--bag', BAG, '--out', out]) == 0
+    assert not capsys.readouterr().err
+    write_run_file(csv_path, gone_bag, gone_tags, (1.65, 0.15, 90.0), (0.0, 10.0, 0.0, 8.0),
+                   '/odom')
+    assert main([csv_path, '--out', out]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        '# run file %s names files that no longer exist: bag %s, tags %s: plotted without tags '
+        'and the odometry-only path' % (run_file_path(csv_path), gone_bag, gone_tags)]
+
+
+def test_unreadable_run_file_is_a_note(tmp_path, capsys):
+    csv_path = _estimate_csv(tmp_path / 'run.csv')
+    with open(run_file_path(csv_path), 'w') as f:
+        f.write('bag: [unclosed\n')
+    assert main([csv_path, '--out', str(tmp_path / 'x.png')]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith('# cannot read run file %s: '
+                                               % run_file_path(csv_path))
 
 
 @pytest.mark.parametrize('args, message', [

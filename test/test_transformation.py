@@ -1,8 +1,14 @@
+import os
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import pytest
 
 from lab4.transformation import camera2Robot, main, transform_tags_to_robot_frame
+
+SRC = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'src')
+SYNTHETIC_BAG = os.path.join(os.path.dirname(SRC), 'data', 'synthetic.bag')
 
 
 @pytest.mark.parametrize('camera, robot', [
@@ -43,3 +49,34 @@ def test_main_missing_bag_is_one_line_error(tmp_path, capsys):
     assert main([str(tmp_path / 'missing.bag')]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith('error: bag not found')
+
+
+def test_main_needs_no_odometry(tmp_path, capsys):
+    from test_bag_reader import _tags_only
+    tags_only = str(tmp_path / 'tags_only.bag')
+    _tags_only(SYNTHETIC_BAG, tags_only)
+    assert main([tags_only]) == 0
+    captured = capsys.readouterr()
+    assert main([SYNTHETIC_BAG]) == 0
+    assert captured.out == capsys.readouterr().out    # the same detections, with or without /odom
+    assert len(captured.out.splitlines()) > 100
+
+
+def test_main_without_detections_is_one_line_error(tmp_path, capsys):
+    assert main([SYNTHETIC_BAG, '--tag-topic', '/tags']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith('error: ') and 'has no topic /tags' in err[0]
+
+
+@pytest.mark.parametrize('command', [['-m', 'lab4.transformation'],
+                                     [os.path.join(SRC, 'lab4', 'transformation.py')]])
+def test_module_and_file_run_main(command):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([SRC, os.environ.get('PYTHONPATH', '')]))
+    done = subprocess.run([sys.executable] + command + [SYNTHETIC_BAG], env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == 'stamp,id,x,y,z' and len(lines) > 100
+    missing = subprocess.run([sys.executable] + command + ['/nonexistent.bag'], env=env,
+                             capture_output=True, text=True, timeout=60)
+    assert missing.returncode == 2 and missing.stderr.startswith('error: bag not found')

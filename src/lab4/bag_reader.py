@@ -10,6 +10,7 @@ from collections import namedtuple
 
 from lab4.transformation import transform_tags_to_robot_frame
 
+DEFAULT_TOPICS = dict(odom_topic='/odom', tag_topic='/tag_detections')
 # One odometry pose in the odom frame: stamp in seconds, yaw in radians.
 OdomEvent = namedtuple('OdomEvent', 'stamp x y yaw')
 # One non-empty detection array: tags is a tuple of (id, x, y, z) in the robot frame.
@@ -44,11 +45,15 @@ class BagStream(object):
 
     def summary(self):
         c = self.counts
-        return ('read %s: %d %s messages, %d %s messages (%d empty skipped, %d non-empty), '
-                '%d detections, %d non-finite values skipped'
-                % (os.path.basename(self.path), c['odom'], self.odom_topic, c['tag_arrays'],
-                   self.tag_topic, c['empty_tag_arrays'], c['tag_events'], c['detections'],
-                   c['nonfinite']))
+        parts = []
+        if self.odom_topic:
+            parts.append('%d %s messages' % (c['odom'], self.odom_topic))
+        if self.tag_topic:
+            parts.append('%d %s messages (%d empty skipped, %d non-empty), %d detections'
+                         % (c['tag_arrays'], self.tag_topic, c['empty_tag_arrays'],
+                            c['tag_events'], c['detections']))
+        return 'read %s: %s, %d non-finite values skipped' % (
+            os.path.basename(self.path), ', '.join(parts), c['nonfinite'])
 
 
 def _open(path):
@@ -66,18 +71,28 @@ def _open(path):
 
 
 def read_bag(path, odom_topic='/odom', tag_topic='/tag_detections'):
-    """Read `path` and return a BagStream; raise BagError with a one-line reason on bad input."""
+    """Read `path` and return a BagStream; raise BagError with a one-line reason on bad input.
+
+    A topic given as None is neither required nor read (a caller that needs only detections).
+    """
     import rosbag
+    for what, name, topic in (('odometry', 'odom_topic', odom_topic),
+                              ('detection', 'tag_topic', tag_topic)):
+        # A parameter typed as a number (`_odom_topic:=5`) arrives as one.
+        if topic is not None and not (isinstance(topic, str) and topic):
+            raise BagError('the %s topic (%s) must be a topic name such as %s, got %r'
+                           % (what, name, DEFAULT_TOPICS[name], topic))
+    wanted = [t for t in (odom_topic, tag_topic) if t is not None]
     bag = _open(path)
     counts = dict(odom=0, tag_arrays=0, empty_tag_arrays=0, tag_events=0, detections=0, nonfinite=0)
     events = []
     try:
         topics = bag.get_type_and_topic_info().topics
-        missing = [t for t in (odom_topic, tag_topic) if t not in topics]
+        missing = [t for t in wanted if t not in topics]
         if missing:
             raise BagError('%s has no topic %s (it has: %s)' % (
                 path, ' or '.join(missing), ', '.join(sorted(topics)) or 'none'))
-        for topic, msg, _ in bag.read_messages(topics=[odom_topic, tag_topic]):
+        for topic, msg, _ in bag.read_messages(topics=wanted):
             if topic == odom_topic:
                 counts['odom'] += 1
                 p = msg.pose.pose.position

@@ -15,20 +15,31 @@ ROBOT_RADIUS = 0.12     # m, a disc around the ROSbot's 0.20 x 0.235 m footprint
 _BISECTIONS = 12        # a 32 ms step is at most 3.6 cm: this stops within 0.01 mm of contact
 
 
+def obstacle_gaps(x, y, frames, circles):
+    """(per wall, per landmark) arrays of distances from (x, y) to each wall rectangle and
+    landmark circle (0 when inside)."""
+    px, py = x - frames[:, 0], y - frames[:, 1]
+    along = px * frames[:, 2] + py * frames[:, 3]
+    across = np.abs(px * -frames[:, 3] + py * frames[:, 2])
+    half = frames[:, 5]
+    out_along = np.maximum(np.maximum(-half - along, along - frames[:, 4] - half), 0.0)
+    walls = np.hypot(out_along, np.maximum(across - half, 0.0))
+    landmarks = np.maximum(np.hypot(circles[:, 0] - x, circles[:, 1] - y) - circles[:, 2], 0.0)
+    return walls, landmarks
+
+
 def clearance(x, y, frames, circles):
     """Distance from (x, y) to the nearest wall rectangle or landmark circle (0 when inside)."""
-    gaps = [np.inf]
-    if len(frames):
-        px, py = x - frames[:, 0], y - frames[:, 1]
-        along = px * frames[:, 2] + py * frames[:, 3]
-        across = np.abs(px * -frames[:, 3] + py * frames[:, 2])
-        half = frames[:, 5]
-        out_along = np.maximum(np.maximum(-half - along, along - frames[:, 4] - half), 0.0)
-        out_across = np.maximum(across - half, 0.0)
-        gaps.append(np.hypot(out_along, out_across).min())
-    if len(circles):
-        gaps.append(max(0.0, (np.hypot(circles[:, 0] - x, circles[:, 1] - y) - circles[:, 2]).min()))
-    return float(min(gaps))
+    walls, landmarks = obstacle_gaps(x, y, frames, circles)
+    return float(min(walls.min(initial=np.inf), landmarks.min(initial=np.inf)))
+
+
+def footprint_overlaps(world, x, y, radius=ROBOT_RADIUS):
+    """(wall indices, landmark indices) into world.walls / world.landmarks that a robot centred
+    at (x, y) overlaps; touching is not overlapping, as for Collider."""
+    walls, landmarks = obstacle_gaps(x, y, wall_frames(world.walls), landmark_circles(world.landmarks))
+    return ([int(i) for i in np.flatnonzero(walls < radius)],
+            [int(i) for i in np.flatnonzero(landmarks < radius)])
 
 
 class Collider(object):

@@ -6,8 +6,9 @@ Step line (space separated, fixed order):
 
 KIND is `motion` or `measurement`, STAMP the bag header stamp (s), I J K the most likely cell
 (1-based), X Y (m) and HEADING_DEG (degrees, -180..180) the metric pose of the estimate, and
-PROBABILITY the probability of that cell. Every other line (start, progress, warnings, the
-summary) starts with '#', so `grep -v '^#'` is the series.
+PROBABILITY the probability of that cell. Every other line of the node (start, progress,
+warnings, the summary) starts with '#', and `error:` lines go to stderr; under roslaunch its own
+lines share stdout, so `grep -E '^(motion|measurement) '` is the series.
 """
 import math
 
@@ -31,3 +32,42 @@ def summary_line(counts, residuals, wall, interrupted=False):
                 'INTERRUPTED after ' if interrupted else '', counts['steps'], counts['motion'],
                 counts['measurement'], counts['detections'], counts['unknown_tags'],
                 counts['no_known_tag'], counts['collapsed'], fm, fp, om, op, wall))
+
+
+def id_ranges(ids):
+    """Tag ids as short text: runs of consecutive ids as `a..b`, e.g. `0, 4, 8..13, 30`."""
+    runs = []
+    for tag_id in sorted(ids):
+        if runs and tag_id == runs[-1][1] + 1:
+            runs[-1][1] = tag_id
+        else:
+            runs.append([tag_id, tag_id])
+    return ', '.join(str(a) if a == b else '%d..%d' % (a, b) for a, b in runs)
+
+
+def problem_line(stream, counts, unknown_ids, tags_path):
+    """Why a whole run could do nothing, as one line for the user (the node prints it as
+    `error: ...` after the summary and exits 2), or None when it moved and measured.
+
+    stream: the bag's BagStream; counts, unknown_ids: the GridFilter's after the run."""
+    c = stream.counts
+    bag = stream.path
+    odometry = len(stream.events) - c['tag_events']
+    if not stream.events:
+        return ('no usable event in %s (%d %s messages, %d %s arrays of which %d empty, %d '
+                'non-finite values): is it a lab4 bag, with odom_topic and tag_topic its topics?'
+                % (bag, c['odom'], stream.odom_topic, c['tag_arrays'], stream.tag_topic,
+                   c['empty_tag_arrays'], c['nonfinite']))
+    if not odometry:
+        return ('no usable odometry in %s (%d %s messages, every one non-finite or none): no '
+                'motion step was possible' % (bag, c['odom'], stream.odom_topic))
+    if not c['tag_events']:
+        return ('no tag detection in %s (%d %s arrays, %d of them empty): no measurement step '
+                'was possible' % (bag, c['tag_arrays'], stream.tag_topic, c['empty_tag_arrays']))
+    if not counts['detections']:
+        return ("none of the bag's tag ids %s is in the tag map %s: is tags:= the map of this "
+                "bag?" % (id_ranges(unknown_ids), tags_path))
+    if not counts['measurement']:
+        return ('every measurement (%d) was skipped by the collapse guard: check range_noise, '
+                'bearing_noise and outlier_probability' % counts['collapsed'])
+    return None

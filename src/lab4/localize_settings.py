@@ -35,6 +35,16 @@ def optional_number(params, name, default):
     return _number(params, name) if name in params else float(default)
 
 
+def non_negative(params, name, default, meaning=''):
+    """optional_number that must be >= 0; `meaning` (e.g. '0 = as fast as possible') is said in
+    the error."""
+    value = optional_number(params, name, default)
+    if value < 0:
+        raise SettingsError('%s must be >= 0%s, got %g'
+                            % (name, ' (%s)' % meaning if meaning else '', value))
+    return value
+
+
 def rviz_choice(params):
     """The launch file's `rviz` arg (auto, true or false) as a lower-case string."""
     value = str(params.get('rviz', 'auto')).lower()

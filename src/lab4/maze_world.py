@@ -14,10 +14,13 @@ from collections import namedtuple
 import numpy as np
 import yaml
 
+from lab4.collision import ROBOT_RADIUS, footprint_overlaps
+
 WORLDS_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                            '..', '..', 'data', 'worlds'))
 DEFAULT_WALL_WIDTH = 0.012
 LANDMARK_RADIUS = 0.25
+MAX_CELLS_PER_SIDE = 100    # the wall table and the planners hold arrays over all cells
 
 Wall = namedtuple('Wall', 'x1 y1 x2 y2 width')
 Landmark = namedtuple('Landmark', 'x y height color radius')   # color: (r, g, b) in 0..1
@@ -48,11 +51,18 @@ class World(object):
         self.name = name
         if not self.walls:
             raise MazeError('%s: no walls, so there is no arena' % name)
+        if not self.cell_size > 0:
+            raise MazeError('%s: cell size %g m; it must be > 0' % (name, self.cell_size))
+        self._check_walls()
         seg = self.wall_segments
         self.x_min, self.x_max = float(seg[:, [0, 2]].min()), float(seg[:, [0, 2]].max())
         self.y_min, self.y_max = float(seg[:, [1, 3]].min()), float(seg[:, [1, 3]].max())
         cols = (self.x_max - self.x_min) / self.cell_size
         rows = (self.y_max - self.y_min) / self.cell_size
+        if not (cols <= MAX_CELLS_PER_SIDE and rows <= MAX_CELLS_PER_SIDE):
+            raise MazeError('%s: the walls span %.3g x %.3g m, more than the %d x %d cells of %.3g m '
+                            'a world may have' % (name, self.x_max - self.x_min, self.y_max - self.y_min,
+                                                  MAX_CELLS_PER_SIDE, MAX_CELLS_PER_SIDE, self.cell_size))
         if min(cols, rows) < 1 or abs(cols - round(cols)) > 1e-6 or abs(rows - round(rows)) > 1e-6:
             raise MazeError('%s: the walls span %.3g x %.3g m, not a whole number of %.3g m cells'
                             % (name, self.x_max - self.x_min, self.y_max - self.y_min, self.cell_size))
@@ -131,6 +141,21 @@ class World(object):
     def _check_cell(self, cell):
         if not 1 <= cell <= self.n_cells:
             raise MazeError('%s: no cell %s (cells are 1..%d)' % (self.name, cell, self.n_cells))
+
+    def _check_walls(self):
+        """MazeError naming the first wall that is not a box: width <= 0 or zero length."""
+        seg = self.wall_segments
+        width = np.array([w.width for w in self.walls], dtype=float)
+        thin = np.flatnonzero(~(width > 0))
+        point = np.flatnonzero((seg[:, 0] == seg[:, 2]) & (seg[:, 1] == seg[:, 3]))
+        if thin.size:
+            w = self.walls[thin[0]]
+            raise MazeError('%s: wall #%d (%g, %g)-(%g, %g) has width %g; it must be > 0'
+                            % ((self.name, thin[0] + 1) + tuple(w)))
+        if point.size:
+            w = self.walls[point[0]]
+            raise MazeError('%s: wall #%d (%g, %g)-(%g, %g) has zero length'
+                            % ((self.name, point[0] + 1) + tuple(w[:4])))
 
     def _compute_wall_table(self):
         # An edge of a cell has a wall when a wall segment passes through the edge's midpoint.
@@ -247,10 +272,16 @@ def parse_world_yaml(text, name='world'):
     return World(walls, landmarks, starts, cell_size=cell_size, name=name)
 
 
+def is_world_path(name_or_path):
+    """True when `name_or_path` is written as a world file's path, not a package world's name: it
+    ends in .xml, .yaml or .yml or has a directory part. (A bare name that is an existing file is a
+    path too; only the caller knows which directory to look in.)"""
+    return name_or_path.endswith(('.xml', '.yaml', '.yml')) or os.sep in name_or_path
+
+
 def load_world(name_or_path):
     """A package world by name ('task1', 'task2') or a world file by path (FAIRIS .xml or .yaml)."""
-    if os.path.isfile(name_or_path) or name_or_path.endswith(('.xml', '.yaml', '.yml')) \
-            or os.sep in name_or_path:
+    if is_world_path(name_or_path) or os.path.isfile(name_or_path):
         if name_or_path.endswith('.xml'):
             return load_fairis_xml(name_or_path)
         path = name_or_path
@@ -283,6 +314,19 @@ def resolve_start(world, spec, rng):
             pose = listed[0] if listed else StartPose(center[0], center[1], math.pi / 2)
     else:
         raise MazeError('start must be random, cell:N or index:N, not %r' % spec)
+    return check_start(world, pose)
+
+
+def check_start(world, pose):
+    """`pose` when the robot can start there: inside the arena, its footprint (lab4.collision)
+    clear of every wall and landmark; else MazeError naming the start and what it overlaps."""
     if world.cell_at(pose.x, pose.y) is None:
         raise MazeError('%s: start (%g, %g) is outside the arena' % (world.name, pose.x, pose.y))
+    walls, landmarks = footprint_overlaps(world, pose.x, pose.y)
+    if walls or landmarks:
+        what = (['wall #%d (%g, %g)-(%g, %g)' % ((i + 1,) + tuple(world.walls[i][:4])) for i in walls]
+                + ['landmark #%d at (%g, %g)' % (i + 1, world.landmarks[i].x, world.landmarks[i].y)
+                   for i in landmarks])
+        raise MazeError('%s: start (%g, %g) overlaps %s (the robot is a disc of radius %g m)'
+                        % (world.name, pose.x, pose.y, ', '.join(what), ROBOT_RADIUS))
     return pose

@@ -24,6 +24,8 @@ DATA_DIR = os.path.join(PKG_DIR, 'data')
 DEFAULT_TAGS = os.path.join(DATA_DIR, 'synthetic_tags.csv')
 TRUTH_HEADER = 'stamp,x,y,theta'
 
+# The area of the tag maps and of the filter's default grid: x_min, x_max, y_min, y_max (m).
+AREA = (0.0, 10.0, 0.0, 8.0)
 # A loop through the 10 m x 8 m area, from lab4.bag's start, that keeps tags in view.
 DEFAULT_WAYPOINTS = ((1.65, 2.6), (2.4, 5.6), (4.8, 6.6), (7.9, 6.4), (8.4, 3.9), (7.0, 1.5),
                      (5.2, 1.35))
@@ -322,8 +324,10 @@ FLAG_RANGES = (('speed', 0.0, math.inf, False), ('odom_scale', 0.0, math.inf, Fa
 
 
 def check_flags(args):
-    """SyntheticError naming the first numeric flag that is NaN, infinite or out of its range."""
+    """SyntheticError naming the first numeric flag that is NaN, infinite or out of its range, or
+    a start or waypoint outside --area."""
     values = [('start', v) for v in args.start] + [('waypoints', v) for p in args.waypoints for v in p]
+    values += [('area', v) for v in args.area]
     values += [(name, getattr(args, name)) for name, _, _, _ in FLAG_RANGES]
     for name, value in values:
         if not math.isfinite(value):
@@ -334,6 +338,16 @@ def check_flags(args):
             raise SyntheticError('--%s must be %s %g%s, got %g' % (
                 name.replace('_', '-'), '>=' if closed else '>', low,
                 '' if math.isinf(high) else ' and <= %g' % high, value))
+    x_min, x_max, y_min, y_max = args.area
+    if not (x_min < x_max and y_min < y_max):
+        raise SyntheticError('--area must be X_MIN X_MAX Y_MIN Y_MAX with X_MIN < X_MAX and '
+                             'Y_MIN < Y_MAX, got %g %g %g %g' % tuple(args.area))
+    # The truth must stay on the grid the filter localizes on.
+    points = [('--start', args.start[:2])] + [('--waypoints', p) for p in args.waypoints]
+    for flag, (x, y) in points:
+        if not (x_min <= x <= x_max and y_min <= y <= y_max):
+            raise SyntheticError('%s point (%g, %g) is outside the area x %g..%g, y %g..%g m '
+                                 '(--area)' % (flag, x, y, x_min, x_max, y_min, y_max))
 
 
 def main(argv=None):
@@ -349,6 +363,10 @@ def main(argv=None):
     parser.add_argument('--start', type=float, nargs=3, metavar=('X', 'Y', 'DEG'),
                         default=(d.start[0], d.start[1], math.degrees(d.start[2])))
     parser.add_argument('--waypoints', type=_point, nargs='+', metavar='X,Y', default=d.waypoints)
+    parser.add_argument('--area', type=float, nargs=4, default=AREA,
+                        metavar=('X_MIN', 'X_MAX', 'Y_MIN', 'Y_MAX'),
+                        help='the start and every waypoint must lie in it, m (default: the tag '
+                             'map\'s grid, %s %s %s %s)' % AREA)
     parser.add_argument('--speed', type=float, default=d.speed, help='m/s')
     parser.add_argument('--odom-scale', type=float, default=d.odom_scale,
                         help='odometry metres per true metre')

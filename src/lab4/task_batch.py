@@ -6,18 +6,20 @@
 Starts are numbered 1.. in the world's start list (the course mazes list one per cell, in cell
 order, so start N is in cell N). Run k uses seed S + N, so a run repeats exactly on its own. Prints
 one table row per run and a totals line on stdout, writes the same rows as CSV to OUT, and shows
-progress on stderr. Each task registers its columns, its run and its totals in TASKS.
+progress on stderr. Each task registers its columns, its run and its totals in TASKS. Every start
+is checked as maze.launch checks its start (lab4.maze_world.check_start) before the first run.
+Ctrl-C ends the batch with one line and exit status 130; OUT keeps the finished runs.
 """
-import argparse
 import sys
 import time
 from collections import namedtuple
 
 import numpy as np
 
+from lab4.command_line import Parser, non_negative_int
 from lab4.live_csv import LiveCsv
 from lab4.maze_sim import NOISE_PROFILES, MazeSimulation
-from lab4.maze_world import MazeError, load_world
+from lab4.maze_world import MazeError, check_start, load_world
 from lab4.sim_robot import SimRobot
 from lab4.task1 import Task1Controller
 from lab4.task2 import BATCH_COLUMNS as TASK2_COLUMNS, batch_run as run_task2, batch_totals as task2_totals
@@ -63,14 +65,8 @@ register('1', BatchTask('task1', ('start_cell', 'cells_covered', 'cells_total', 
 register('2', BatchTask('task2', TASK2_COLUMNS, run_task2, task2_totals))
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        print('error: %s' % message, file=sys.stderr)
-        sys.exit(2)
-
-
 def parse_starts(text, n_starts):
-    """1-based start numbers from 'all' or 'N,M,..'."""
+    """1-based start numbers from 'all' or 'N,M,..' (a world with starts: n_starts > 0)."""
     if text.strip() == 'all':
         return list(range(1, n_starts + 1))
     try:
@@ -92,11 +88,15 @@ def format_table(columns, rows):
     return lines
 
 
+def start_poses(world, numbers):
+    """[(number, pose)] of the 1-based start numbers, each checked as maze.launch checks its start."""
+    return [(n, check_start(world, world.start(n - 1))) for n in numbers]
+
+
 def run_batch(task, world, starts, noise, seed, progress=None, on_row=None):
-    """Row dicts of one run per start number; on_row(row) as each run ends."""
+    """Row dicts of one run per (start number, pose) of `starts`; on_row(row) as each run ends."""
     rows = []
-    for k, number in enumerate(starts, 1):
-        pose = world.start(number - 1)
+    for k, (number, pose) in enumerate(starts, 1):
         robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise,
                                         max_time=MAX_SIM_TIME))
         began = time.time()
@@ -113,13 +113,13 @@ def run_batch(task, world, starts, noise, seed, progress=None, on_row=None):
 
 
 def main(argv=None):
-    parser = _Parser(prog='task_batch', description=__doc__.split('\n')[0])
+    parser = Parser(prog='task_batch', description=__doc__.split('\n')[0])
     parser.add_argument('--task', required=True, help='task number: %s' % ', '.join(sorted(TASKS)))
     parser.add_argument('--world', help='package world name or FAIRIS .xml path (default: the task\'s)')
     parser.add_argument('--starts', default='all', help='all (default) or N,M,.. (1-based start numbers)')
     parser.add_argument('--noise', default='default', help='sensor noise profile: %s'
                         % ', '.join(sorted(NOISE_PROFILES)))
-    parser.add_argument('--seed', type=int, default=0, help='base seed (run N uses seed + N)')
+    parser.add_argument('--seed', type=non_negative_int, default=0, help='base seed (run N uses seed + N)')
     parser.add_argument('--csv', help='write the table as CSV here too')
     args = parser.parse_args(argv)
     if args.task not in TASKS:
@@ -129,19 +129,29 @@ def main(argv=None):
     task = TASKS[args.task]
     try:
         world = load_world(args.world or task.default_world)
-        starts = parse_starts(args.starts, len(world.starts))
-        if not starts:
-            world.start(0)
+        if not world.starts:
+            world.start(0)      # raises the "no start positions" error
+        starts = start_poses(world, parse_starts(args.starts, len(world.starts)))
         # Written as the runs end, so an interrupted batch leaves every finished run's row.
         out = LiveCsv(args.csv, task.columns, what='batch CSV') if args.csv else None
     except (MazeError, OSError) as err:
         parser.error(str(err))
-    on_row = (lambda row: out.write_row([row[c] for c in task.columns])) if out else None
+    finished = []
+
+    def on_row(row):
+        finished.append(row)
+        if out:
+            out.write_row([row[c] for c in task.columns])
     try:
         rows = run_batch(task, world, starts, args.noise, args.seed,
                          progress=lambda text: print(text, file=sys.stderr, flush=True), on_row=on_row)
     except ValueError as err:      # a world the task cannot run in (e.g. no landmarks for Task 1)
         parser.error(str(err))
+    except KeyboardInterrupt:
+        print('interrupted after %d of %d runs%s' % (len(finished), len(starts),
+                                                    '; %s has the finished runs' % args.csv if out else ''),
+              file=sys.stderr)
+        return 130
     finally:
         if out:
             out.close()

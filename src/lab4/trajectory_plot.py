@@ -1,8 +1,10 @@
 """The lab-report figure of a localization run: tags, odometry-only path, estimated path, truth.
 
 One function draws it (plot_trajectory); the display's finish() and `rosrun lab4 plot_trajectory`
-both go through plot_run_files, so the two figures are the same. CSV reading, interpolation of
-the truth and the odometry-only track come from trajectory_score, which scores the same files.
+both go through plot_run_files with the same inputs, so the two figures are the same: the node
+writes a run file beside its CSV (bag, tags, start, grid extent) that the command reads for what
+its flags do not give. CSV reading, interpolation of the truth and the odometry-only track come
+from trajectory_score, which scores the same files.
 """
 import argparse
 import math
@@ -11,8 +13,13 @@ import sys
 
 import numpy as np
 
-from lab4.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError, position_error,
-                                   read_columns)
+from lab4.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError, odometry_track,
+                                   pose_at, position_error, read_columns)
+
+# Without a run file or flags: lab4.bag's start (x m, y m, heading deg) and the default grid.
+DEFAULT_START = (1.65, 0.15, 90.0)
+DEFAULT_EXTENT = (0.0, 10.0, 0.0, 8.0)
+RUN_FILE_SUFFIX = '.run.yaml'
 
 
 def plot_trajectory(out_png, estimate, tags=None, odometry=None, truth=None, extent=None,
@@ -122,57 +129,135 @@ def png_path(csv_path, out=None):
     return out if out.lower().endswith('.png') else out + '.png'
 
 
-def plot_run_files(csv_path, tags=None, odometry=None, truth_path=None, extent=None,
+def plot_run_files(csv_path, tags=None, odometry=None, start=None, truth_path=None, extent=None,
                    out_png=None, colour_by='probability'):
-    """Read the estimate CSV (and truth CSV) and write the figure; return the PNG path."""
+    """Read the estimate CSV (and truth CSV) and write the figure; return the PNG path.
+
+    odometry: the bag's odometry poses (trajectory_score.odometry_poses), drawn composed with the
+    world pose `start` (x, y, theta in radians) at the estimate's stamps."""
     estimate = read_columns(csv_path, ESTIMATE_COLUMNS)
     truth = read_columns(truth_path, TRUTH_COLUMNS) if truth_path else None
-    return plot_trajectory(png_path(csv_path, out_png), estimate, tags=tags, odometry=odometry,
+    path = None
+    if odometry is not None and len(odometry):
+        x, y, _ = pose_at(odometry_track(odometry, start), estimate['stamp'])
+        path = np.column_stack([x, y])
+    return plot_trajectory(png_path(csv_path, out_png), estimate, tags=tags, odometry=path,
                            truth=truth, extent=extent, colour_by=colour_by)
+
+
+def run_file_path(csv_path):
+    """The run file beside a trajectory CSV: the CSV's stem with .run.yaml."""
+    return os.path.splitext(csv_path)[0] + RUN_FILE_SUFFIX
+
+
+def write_run_file(csv_path, bag, tags, start_deg, extent, odom_topic):
+    """Write, beside the trajectory CSV, what plot_trajectory needs to draw the run's figure:
+    the bag and tag map (absolute paths), the start pose (x m, y m, heading deg), the grid extent
+    and the odometry topic. Returns its path."""
+    import yaml
+    info = dict(bag=os.path.abspath(bag), tags=os.path.abspath(tags), odom_topic=odom_topic,
+                start=[float(v) for v in start_deg], extent=[float(v) for v in extent])
+    path = run_file_path(csv_path)
+    with open(path, 'w') as f:
+        f.write('# grid_localization run of %s (start: x m, y m, heading deg; extent: x_min '
+                'x_max y_min y_max m); read by plot_trajectory\n' % os.path.basename(csv_path))
+        yaml.safe_dump(info, f, default_flow_style=None, sort_keys=False)
+    return path
+
+
+def _numbers(value, count):
+    ok = (isinstance(value, list) and len(value) == count
+          and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                  for v in value))
+    return tuple(float(v) for v in value) if ok else None
+
+
+def read_run_file(csv_path):
+    """(info, problem): the run file beside `csv_path` as a dict with whichever of bag, tags,
+    odom_topic, start, extent it holds usably (files that no longer exist left out), and a
+    one-line note of what is missing or unusable, or None."""
+    import yaml
+    path = run_file_path(csv_path)
+    if not os.path.isfile(path):
+        return {}, 'no run file %s' % path
+    try:
+        with open(path) as f:
+            raw = yaml.safe_load(f)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as err:
+        return {}, 'cannot read run file %s: %s' % (path, str(err).splitlines()[0])
+    if not isinstance(raw, dict):
+        return {}, 'run file %s is not a mapping' % path
+    info, gone = {}, []
+    for key in ('bag', 'tags'):
+        value = raw.get(key)
+        if isinstance(value, str) and os.path.isfile(value):
+            info[key] = value
+        elif value is not None:
+            gone.append('%s %s' % (key, value))
+    if isinstance(raw.get('odom_topic'), str):
+        info['odom_topic'] = raw['odom_topic']
+    for key, count in (('start', 3), ('extent', 4)):
+        value = _numbers(raw.get(key), count)
+        if value is not None:
+            info[key] = value
+    problem = ('run file %s names files that no longer exist: %s' % (path, ', '.join(gone))
+               if gone else None)
+    return info, problem
 
 
 def main(argv=None):
     """`rosrun lab4 plot_trajectory ESTIMATE_CSV [--truth CSV] [--tags CSV] [--bag BAG]
     [--out PNG]`; returns the exit status."""
-    from lab4.grid import Grid, GridError
     from lab4.tag_map import TagMapError, load_tags
-    from lab4.trajectory_score import odometry_estimate
+    from lab4.trajectory_score import bag_odometry
 
     parser = argparse.ArgumentParser(
         prog='plot_trajectory',
         description='Plot a trajectory CSV (stamp,i,j,k,x,y,theta,probability) to a PNG: the '
-                    'figure the localization run writes when it ends.')
+                    'figure the localization run writes when it ends. The run file the node '
+                    'writes beside the CSV (STEM.run.yaml) gives the tags, bag, start and extent '
+                    'that the flags do not.')
     parser.add_argument('estimate', help='trajectory CSV of the filter')
     parser.add_argument('--truth', help='ground-truth CSV (stamp,x,y,theta), e.g. data/'
                                         'synthetic_truth.csv: adds the truth and an error panel')
     parser.add_argument('--tags', help='tag map CSV (id, x, y, z), e.g. tag_groundtruth.csv')
     parser.add_argument('--bag', help='the bag of the run: adds the odometry-only path')
-    parser.add_argument('--start', type=float, nargs=3, default=(1.65, 0.15, 90.0),
-                        metavar=('X', 'Y', 'DEG'), help='start pose of the odometry-only path, '
-                                                         'm, m, degrees (%(default)s)')
-    parser.add_argument('--extent', type=float, nargs=4, default=(0.0, 10.0, 0.0, 8.0),
+    parser.add_argument('--start', type=float, nargs=3, metavar=('X', 'Y', 'DEG'),
+                        help='start pose of the odometry-only path, m, m, degrees (default: the '
+                             'run file\'s, else %s %s %s)' % DEFAULT_START)
+    parser.add_argument('--extent', type=float, nargs=4,
                         metavar=('X_MIN', 'X_MAX', 'Y_MIN', 'Y_MAX'),
-                        help='grid extent drawn as a frame, m (%(default)s)')
+                        help='grid extent drawn as a frame, m (default: the run file\'s, else '
+                             '%s %s %s %s)' % DEFAULT_EXTENT)
     parser.add_argument('--colour', choices=('probability', 'time'), default='probability',
                         help='what colours the estimated path (%(default)s)')
     parser.add_argument('--out', help='PNG to write (default: the CSV with .png)')
     args = parser.parse_args(argv)
+    info, problem = read_run_file(args.estimate)
+    tags_path = args.tags or info.get('tags')
+    bag = args.bag or info.get('bag')
+    start = args.start or info.get('start', DEFAULT_START)
+    extent = tuple(args.extent or info.get('extent', DEFAULT_EXTENT))
+    lacking = [what for what, have in (('tags', tags_path), ('the odometry-only path', bag))
+               if not have]
     try:
-        estimate = read_columns(args.estimate, ESTIMATE_COLUMNS)
-        tags = load_tags(args.tags) if args.tags else None
-        odometry = None
-        if args.bag:
-            start = (args.start[0], args.start[1], math.radians(args.start[2]))
-            track = odometry_estimate(args.bag, start, estimate['stamp'], Grid(*args.extent))
-            odometry = np.column_stack([track['x'], track['y']])
-        out = plot_run_files(args.estimate, tags=tags, odometry=odometry, truth_path=args.truth,
-                             extent=args.extent, out_png=args.out, colour_by=args.colour)
-    except (ScoreError, TagMapError, GridError) as err:
+        tags = load_tags(tags_path) if tags_path else None
+        # The run's odometry topic goes with the run's bag, not with one given by --bag.
+        topic = info.get('odom_topic', '/odom') if args.bag is None else '/odom'
+        odometry = bag_odometry(bag, topic) if bag else None
+        out = plot_run_files(args.estimate, tags=tags, odometry=odometry,
+                             start=(start[0], start[1], math.radians(start[2])),
+                             truth_path=args.truth, extent=extent, out_png=args.out,
+                             colour_by=args.colour)
+    except (ScoreError, TagMapError) as err:
         print('error: %s' % err, file=sys.stderr)
         return 2
     except OSError as err:
         print('error: cannot write %s: %s' % (png_path(args.estimate, args.out),
                                               err.strerror or err), file=sys.stderr)
         return 2
+    if problem and lacking:
+        # stderr: stdout is the PNG's path alone.
+        print('# %s: plotted without %s' % (problem, ' and '.join(lacking)), file=sys.stderr)
     print(out)
     return 0

@@ -111,21 +111,39 @@ def format_score(s):
             % (s.median, s.p95, s.max, s.heading_median_deg, s.cell_or_neighbour))
 
 
+def odometry_poses(events):
+    """The OdomEvents among bag events as an (n, 4) array: stamp, x, y, yaw (odom frame)."""
+    from lab4.bag_reader import OdomEvent
+    return np.array([tuple(e) for e in events if isinstance(e, OdomEvent)],
+                    dtype=float).reshape(-1, 4)
+
+
+def odometry_track(odom, start):
+    """The odometry poses `odom` (odometry_poses) composed with the world start pose: a track
+    (dict with stamp, x, y, theta) for pose_at."""
+    x, y, theta = compose(start, odom[:, 1:].T)
+    return {'stamp': odom[:, 0], 'x': x, 'y': y, 'theta': theta}
+
+
+def bag_odometry(bag_path, odom_topic='/odom'):
+    """odometry_poses of the bag at `bag_path` (its detections are not needed); ScoreError when
+    it cannot be read or has no usable odometry."""
+    from lab4.bag_reader import BagError, read_bag
+    try:
+        odom = odometry_poses(read_bag(bag_path, odom_topic, tag_topic=None).events)
+    except BagError as err:
+        raise ScoreError(str(err))
+    if len(odom) == 0:
+        raise ScoreError('%s has no odometry' % bag_path)
+    return odom
+
+
 def odometry_estimate(bag_path, start, stamps, grid):
     """Odometry alone as an estimate: the bag's odom poses composed with the start pose.
 
     Interpolated at `stamps` (the estimate's), with cells from `grid` and probability 1.
     """
-    from lab4.bag_reader import BagError, OdomEvent, read_bag
-    try:
-        odom = np.array([tuple(e) for e in read_bag(bag_path).events if isinstance(e, OdomEvent)])
-    except BagError as err:
-        raise ScoreError(str(err))
-    if len(odom) == 0:
-        raise ScoreError('%s has no odometry' % bag_path)
-    x, y, theta = compose(start, odom[:, 1:].T)
-    track = {'stamp': odom[:, 0], 'x': x, 'y': y, 'theta': theta}
-    x, y, theta = pose_at(track, stamps)
+    x, y, theta = pose_at(odometry_track(bag_odometry(bag_path), start), stamps)
     i, j, k = Grid.one_based(*grid.clipped_index(x, y, theta))
     return {'stamp': stamps, 'i': i, 'j': j, 'k': k, 'x': x, 'y': y, 'theta': theta,
             'probability': np.ones(len(stamps))}

@@ -29,10 +29,10 @@ def main(argv=None):
         prog='transformation', description='Print the AprilTag detections of a bag in the robot frame.')
     parser.add_argument('bag', help='path to a lab4-style bag')
     parser.add_argument('--tag-topic', default='/tag_detections')
-    parser.add_argument('--odom-topic', default='/odom')
     args = parser.parse_args(argv)
     try:
-        stream = read_bag(args.bag, odom_topic=args.odom_topic, tag_topic=args.tag_topic)
+        # Detections only: a bag without odometry is fine here.
+        stream = read_bag(args.bag, odom_topic=None, tag_topic=args.tag_topic)
     except BagError as err:
         print('error: %s' % err, file=sys.stderr)
         return 2
@@ -43,3 +43,7 @@ def main(argv=None):
                 print('%.6f,%d,%.4f,%.4f,%.4f' % (event.stamp, tag_id, x, y, z))
     print(stream.summary(), file=sys.stderr)
     return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

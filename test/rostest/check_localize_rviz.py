@@ -17,6 +17,8 @@ import rospkg
 import rospy
 import rostest
 
+from localize_run import remove_run_files
+
 # Colours in config/localize.rviz and the tag markers (RGB 0..255); drawn unlit, so exact.
 COLOURS = {'tag cubes': (255, 140, 0), 'estimated path': (40, 140, 255),
            'odometry-only path': (230, 60, 60)}
@@ -96,13 +98,15 @@ class TestLocalizeRviz(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        # The run's trajectory CSV and PNG are this test's litter.
+        # The run's files are this test's litter. The screenshot can be done before the bag is
+        # (a busy machine), so wait for the PNG the node writes at the end first.
         output = rospy.get_param('/grid_localization/output', '')
-        for ext in ('.csv', '.png') if output else ():
-            path = os.path.splitext(output)[0] + ext
-            if os.path.exists(path):
-                os.remove(path)
-
+        if output:
+            png = os.path.splitext(output)[0] + '.png'
+            deadline = time.time() + 60.0
+            while not os.path.exists(png) and time.time() < deadline and not rospy.is_shutdown():
+                time.sleep(0.2)
+            remove_run_files(output)
 
 if __name__ == '__main__':
     rospy.init_node('check_localize_rviz')

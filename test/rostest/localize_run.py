@@ -21,7 +21,9 @@ def wait_until_quiet(count, quiet=2.0, limit=60.0):
 
 
 def remove_run_files(csv_path):
-    """Remove a run's trajectory CSV and the PNG written beside it: a test's litter."""
-    for path in (csv_path, os.path.splitext(csv_path)[0] + '.png'):
+    """Remove a run's trajectory CSV and the PNG and run file written beside it: a test's
+    litter."""
+    stem = os.path.splitext(csv_path)[0]
+    for path in (csv_path, stem + '.png', stem + '.run.yaml'):
         if os.path.exists(path):
             os.remove(path)

@@ -1,7 +1,10 @@
 """ROS node: the grid (histogram) filter over a lab4-style bag, read directly with rosbag.
 
-Prints one line per step (lab4.console), writes the trajectory CSV as it goes (lab4.trajectory_log),
-publishes lab4/PoseEstimate on `estimate` and the rviz display (lab4.nodes.localization_display).
+Prints one line per step (lab4.console), writes the trajectory CSV as it goes (lab4.trajectory_log)
+and, when the bag is done, its run file and PNG beside it (lab4.trajectory_plot); publishes
+lab4/PoseEstimate on `estimate` and the rviz display (lab4.nodes.localization_display). With
+~linger it stays up after the bag: while the node named by ~watch_node (the launch file's rviz)
+runs, or until shutdown when none is named.
 """
 import os
 import sys
@@ -10,15 +13,19 @@ import time
 import rospy
 
 from lab4.bag_reader import BagError, read_bag
-from lab4.console import COLUMNS, step_line, summary_line
+from lab4.console import COLUMNS, problem_line, step_line, summary_line
 from lab4.grid import GridError
 from lab4.grid_filter import GridFilter, Residuals
 from lab4.localize_settings import (SettingsError, choose_inputs, filter_arguments, load_defaults,
-                                    make_grid, optional_number, rviz_choice)
+                                    make_grid, non_negative, optional_number, rviz_choice)
 from lab4.msg import PoseEstimate
 from lab4.nodes.localization_display import LocalizationDisplay
+from lab4.nodes.node_watch import wait_while_running
+from lab4.nodes.ros_params import user_path
 from lab4.tag_map import TagMapError, load_tags
 from lab4.trajectory_log import TrajectoryLog, TrajectoryLogError
+from lab4.trajectory_plot import write_run_file
+from lab4.trajectory_score import odometry_poses
 
 INPUT_ERRORS = (BagError, TagMapError, GridError, SettingsError, TrajectoryLogError, ValueError)
 REQUIRED = ('bag', 'tags', 'output')
@@ -46,12 +53,21 @@ class GridLocalizationNode(object):
                   'grid_localization _bag:=BAG _tags:=CSV _output:=CSV)'
                   % ', '.join('~' + m for m in missing), file=sys.stderr, flush=True)
             return 2
+        started_monotonic = time.monotonic()
         bag, tags_path, note = choose_inputs(
-            p['bag'], p['tags'], p.get('default_bag'), p.get('default_tags'),
+            user_path(p['bag']), user_path(p['tags']), p.get('default_bag'), p.get('default_tags'),
             p.get('fallback_bag'), p.get('fallback_tags'))
+        output = user_path(p['output'])
         initial = p.get('initial_pose', 'known')
         say('# grid_localization: %sbag %s, tags %s, initial pose %s, output %s'
-            % ('%s; ' % note if note else '', bag, tags_path, initial, p['output']))
+            % ('%s; ' % note if note else '', bag, tags_path, initial, output))
+        linger = p.get('linger', False) is True
+        watch = str(p.get('watch_node') or '')
+        if linger and watch and not os.environ.get('DISPLAY'):
+            # The launch file's rviz dies at once without a screen: nothing to wait for.
+            self._warn('rviz:=true but DISPLAY is not set, so rviz cannot open; the node ends '
+                       'with the bag')
+            linger = False
         started = time.time()
         try:
             stream = read_bag(bag, p['odom_topic'], p['tag_topic'])
@@ -59,12 +75,13 @@ class GridLocalizationNode(object):
             grid = make_grid(p)
             localizer = GridFilter(grid, tags, initial_pose=initial, warn=self._warn,
                                    **filter_arguments(p))
-            rate = optional_number(p, 'rate', 0.0)
+            rate = non_negative(p, 'rate', 0.0, '0 = as fast as possible')
             progress = optional_number(p, 'progress_percent', 0.0)
             subscribers = int(optional_number(p, 'wait_for_subscribers', 0))
+            grace = non_negative(p, 'watch_grace', 30.0)
             rviz_choice(p)   # the launch file acts on it; a typo must not pass for "false"
             display = LocalizationDisplay(grid, tags)
-            log = TrajectoryLog(p['output'])
+            log = TrajectoryLog(output)
         except INPUT_ERRORS as err:
             print('error: %s' % err, file=sys.stderr, flush=True)
             return 2
@@ -74,18 +91,42 @@ class GridLocalizationNode(object):
         waited = self._wait_for_subscribers(subscribers)
         with log:
             interrupted = self._loop(stream, localizer, log, display, residuals, rate, progress)
-        plot = display.finish(p['output'])
-        say('# trajectory %s%s' % (p['output'], ', plot %s' % plot if plot else ''))
+        self._write_run_file(output, bag, tags_path, display.extent)
+        plot = display.finish(output, odometry_poses(stream.events), localizer.start)
+        say('# trajectory %s%s' % (output, ', plot %s' % plot if plot else ''))
         say(summary_line(localizer.counts, residuals.summary(), time.time() - started - waited,
                          interrupted))
-        if p.get('linger', False) and not rospy.is_shutdown():
-            if not os.environ.get('DISPLAY'):
-                # rviz:=true with no screen: rviz has already died, so there is nothing to wait for.
-                self._warn('rviz:=true but DISPLAY is not set, so rviz cannot show the run; exiting')
-                return 0
+        problem = None if interrupted else problem_line(stream, localizer.counts,
+                                                        localizer.unknown_ids, tags_path)
+        if problem:
+            print('error: %s' % problem, file=sys.stderr, flush=True)
+            return 2
+        if linger and not rospy.is_shutdown():
+            self._linger(watch, grace, started_monotonic)
+        return 0
+
+    def _linger(self, watch, grace, since):
+        """Keep the latched display up for rviz: while the node `watch` runs (it may take until
+        `grace` s after `since` to come up), or until shutdown when no node is named."""
+        if not watch:
             say('# done; still publishing for rviz (Ctrl-C to quit)')
             rospy.spin()
-        return 0
+            return
+        name = rospy.resolve_name(watch)
+        say('# done; still publishing while rviz (%s) runs (close rviz or Ctrl-C to quit)' % name)
+        if wait_while_running(name, grace, since):
+            say('# rviz (%s) is not running; exiting' % name)
+
+    def _write_run_file(self, output, bag, tags_path, extent):
+        """The run file plot_trajectory reads to draw this run's figure (a warning if it
+        cannot be written: the run itself succeeded)."""
+        p = self.params
+        try:
+            write_run_file(output, bag, tags_path,
+                           (p['start_x'], p['start_y'], p['start_theta_deg']), extent,
+                           p['odom_topic'])
+        except OSError as err:
+            self._warn('no run file beside %s: %s' % (output, err))
 
     def _wait_for_subscribers(self, count):
         """Until `count` nodes subscribe to `estimate` (a checker that must see every step, or a

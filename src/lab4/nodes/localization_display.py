@@ -145,8 +145,10 @@ class LocalizationDisplay(object):
             self.heavy.mark(stamp)
             self._publish_heavy(force=False)
 
-    def finish(self, csv_path):
-        """Publish the final state (latched) and write the PNG plot next to `csv_path`.
+    def finish(self, csv_path, odometry, start):
+        """Publish the final state (latched) and write the PNG plot next to `csv_path`: the figure
+        of `rosrun lab4 plot_trajectory` (same function, same inputs: the bag's odometry poses
+        `odometry` composed with the world pose `start`).
 
         Returns the PNG's path, or None when there was no step or the plot cannot be written
         (said in one warning: the run itself succeeded)."""
@@ -158,19 +160,17 @@ class LocalizationDisplay(object):
         self._publish_state(force=True)
         self._publish_heavy(force=True)
         try:
-            return plot_run_files(csv_path, tags=self.tags, odometry=self._xy(self.odometry_path),
-                                  extent=self._extent())
+            return plot_run_files(csv_path, tags=self.tags, odometry=odometry, start=start,
+                                  extent=self.extent)
         except (ScoreError, OSError) as err:
             rospy.logwarn('no plot of %s: %s', csv_path, err)
             return None
 
-    def _extent(self):
+    @property
+    def extent(self):
+        """(x_min, x_max, y_min, y_max) of the grid's cells, m."""
         g = self.grid
         return (g.x_min, g.x_min + g.nx * g.cell, g.y_min, g.y_min + g.ny * g.cell)
-
-    @staticmethod
-    def _xy(path):
-        return np.array([(p.pose.position.x, p.pose.position.y) for p in path.poses]).reshape(-1, 2)
 
     def _append(self, path, pose, spacing):
         """Keep a path pose every `spacing` metres (or on a turn): a path message of every step

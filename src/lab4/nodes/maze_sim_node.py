@@ -29,7 +29,7 @@ from lab4.maze_sim import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_
 from lab4.maze_world import MazeError, load_world, resolve_start
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
 from lab4.nodes.maze_markers import MazeMarkers
-from lab4.nodes.ros_params import typed_param
+from lab4.nodes.ros_params import typed_param, user_world
 from lab4.nodes.ros_geometry import yaw_quaternion
 from lab4.srv import Step, StepResponse
 
@@ -57,8 +57,7 @@ class MazeSimNode(object):
             raise MazeError('task must be none, 1 or 2, not %r' % task)
         if str(rospy.get_param('~rviz', 'auto')) not in ('auto', 'true', 'false', 'True', 'False'):
             raise MazeError('rviz must be auto, true or false, not %r' % rospy.get_param('~rviz'))
-        name = str(rospy.get_param('~world', '') or default_world(task))
-        self.world = load_world(name)
+        self.world = load_world(user_world(rospy.get_param('~world', '') or default_world(task)))
         seed = typed_param('seed', 0)
         if seed < 0:
             raise MazeError('seed must be >= 0, not %d' % seed)

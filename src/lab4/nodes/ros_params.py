@@ -5,6 +5,8 @@ import os
 
 import rospy
 
+from lab4.maze_world import is_world_path
+
 
 class ParamError(ValueError):
     """A private parameter that cannot be used; the message names it and is one line."""
@@ -46,3 +48,10 @@ def user_path(path):
         return path
     base = str(rospy.get_param('~launch_dir', '') or '') or os.getcwd()
     return os.path.normpath(os.path.join(base, path))
+
+
+def user_world(value):
+    """A world parameter for lab4.maze_world.load_world: a world file's path through user_path, a
+    package world's name ('task1') as it is."""
+    path = user_path(value)
+    return path if is_world_path(str(value)) or os.path.isfile(path) else str(value)

@@ -4,7 +4,6 @@ The node figures come from a maze.launch (rate:=0, no rviz) that the benchmark s
 port of its own and stops again: free-running (the simulator alone, read off /clock) and in
 lockstep with the wander controller driving it through RosRobot.
 """
-import argparse
 import os
 import signal
 import socket
@@ -13,6 +12,8 @@ import sys
 import threading
 import time
 
+from lab4.command_line import Parser, positive_float
+from lab4.maze_sim import STEP_SECONDS
 from lab4.maze_world import MazeError, load_world
 from lab4.sim_benchmark import format_rows, in_process, measure, wander
 
@@ -66,21 +67,23 @@ def node_rows(world, sim_seconds, free_seconds):
         launch.wait()
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def main(argv=None):
+    parser = Parser(prog='sim_benchmark', description=__doc__.splitlines()[0])
     parser.add_argument('--world', default='task1', help='package world name or FAIRIS .xml (default task1)')
-    parser.add_argument('--seconds', type=float, default=300.0, help='simulated seconds per run (default 300)')
-    parser.add_argument('--node-seconds', type=float, default=60.0,
+    parser.add_argument('--seconds', type=positive_float, default=300.0, help='simulated seconds per run (default 300)')
+    parser.add_argument('--node-seconds', type=positive_float, default=60.0,
                         help='simulated seconds of the node + controller run (default 60)')
     parser.add_argument('--no-node', action='store_true', help='only the in-process figures (no ROS)')
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
+    for flag, seconds in (('--seconds', args.seconds), ('--node-seconds', args.node_seconds)):
+        if seconds < STEP_SECONDS:
+            parser.error('argument %s: must be at least one %g s step, not %g' % (flag, STEP_SECONDS, seconds))
     try:
         world = load_world(args.world)
+        print('maze simulator benchmark: world %s' % args.world, flush=True)
+        rows = in_process(world, args.seconds)      # from start index:0, checked as maze.launch does
     except MazeError as err:
-        print('error: %s' % err, file=sys.stderr)
-        sys.exit(2)
-    print('maze simulator benchmark: world %s' % args.world, flush=True)
-    rows = in_process(world, args.seconds)
+        parser.error(str(err))
     for line in format_rows(rows):
         print(line, flush=True)
     if not args.no_node:

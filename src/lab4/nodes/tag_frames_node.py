@@ -6,6 +6,7 @@ from geometry_msgs.msg import Point
 
 from lab4.bag_reader import BagError, TagEvent, read_bag
 from lab4.msg import TagObservation
+from lab4.nodes.ros_params import user_path
 
 
 class TagFramesNode(object):
@@ -24,7 +25,7 @@ class TagFramesNode(object):
                            'or rosrun lab4 tag_frames _bag:=BAG)')
             return 2
         try:
-            stream = read_bag(self.bag, self.odom_topic, self.tag_topic)
+            stream = read_bag(user_path(self.bag), self.odom_topic, self.tag_topic)
         except BagError as err:
             rospy.logfatal('error: %s', err)
             return 2

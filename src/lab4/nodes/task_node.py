@@ -15,15 +15,15 @@ from geometry_msgs.msg import Point
 
 from lab4.maze_world import MazeError, load_world
 from lab4.msg import CellProbabilities
-from lab4.nodes.ros_params import ParamError, typed_param
+from lab4.nodes.ros_params import ParamError, typed_param, user_path, user_world
 from lab4.nodes.ros_robot import RosRobot
 from lab4.task_log import RunLog, TaskLogError, TaskReport
 
 
 def output_path(param, filename):
-    """The file named by parameter `param`; empty: `filename` in $ROS_HOME/lab4."""
-    path = str(rospy.get_param(param, '') or '')
-    return os.path.expanduser(path) if path else os.path.join(rospkg.get_ros_home(), 'lab4', filename)
+    """The file named by parameter `param` (relative: to where roslaunch was typed); empty:
+    `filename` in $ROS_HOME/lab4."""
+    return user_path(rospy.get_param(param, '')) or os.path.join(rospkg.get_ros_home(), 'lab4', filename)
 
 
 def settings_from_params(settings_type):
@@ -44,7 +44,7 @@ class TaskNode(TaskReport):
 
     def __init__(self):
         name = 'task%d' % self.task
-        self.world = load_world(str(rospy.get_param('~world', name)))
+        self.world = load_world(user_world(rospy.get_param('~world', name)))
         self.log_path = output_path('~log_csv', name + '_log.csv')
         self.plot_path = output_path('~plot_png', name + '_log.png')
         self.pub = rospy.Publisher('cell_probabilities', CellProbabilities, queue_size=100, latch=True)
