@@ -24,6 +24,16 @@ def test_benchmark_bad_input(tmp_path, capsys):
     assert capsys.readouterr().err.startswith('error: bag not found')
 
 
+def test_benchmark_without_the_course_data_says_where_it_goes(tmp_path, capsys, monkeypatch):
+    import lab4.benchmark as benchmark
+    monkeypatch.setattr(benchmark, 'PKG_DIR', str(tmp_path))
+    monkeypatch.setenv('LAB4_DATA_DIR', str(tmp_path / 'nowhere'))
+    assert benchmark.main([]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith('error: tag map not found')
+    assert 'put lab4.bag and tag_groundtruth.csv in data/ or set LAB4_DATA_DIR' in err[0]
+
+
 def test_benchmark_rejects_a_zero_resolution(capsys):
     data = os.path.join(PKG_DIR, 'data')
     for flags, message in ((['--heading-bins', '0'], 'error: heading bins must be a positive'),

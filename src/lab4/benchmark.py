@@ -93,6 +93,10 @@ def main(argv=None):
             print(report(run_once(stream, tags, params, args.initial_pose), read_seconds),
                   flush=True)
     except (BagError, TagMapError, GridError, SettingsError, ValueError) as err:
-        print('error: %s' % err, file=sys.stderr)
+        defaulted = [name for name in ('bag', 'tags') if getattr(args, name) ==
+                     parser.get_default(name) and not os.path.exists(getattr(args, name))]
+        hint = (' (the course data: put lab4.bag and tag_groundtruth.csv in data/ or set '
+                'LAB4_DATA_DIR to their folder, or pass --bag and --tags)' if defaulted else '')
+        print('error: %s%s' % (err, hint), file=sys.stderr)
         return 2
     return 0
