@@ -74,3 +74,11 @@ def test_footprint_overlaps_names_the_obstacles(task1):
     assert walls == [] and [task1.landmarks[i][:2] for i in landmarks] == [(2.5, 2.5)]
     # a smaller robot fits where the default one does not
     assert footprint_overlaps(task1, 0.0, 2.4, radius=0.05) == ([], [])
+
+
+def test_gap_reuses_only_the_last_point_and_an_in_place_turn_stays_put(task1):
+    c = Collider(task1)
+    assert c.gap(0.0, 0.0) == clearance(0.0, 0.0, c.frames, c.circles)
+    assert c.gap(2.0, 2.0) == clearance(2.0, 2.0, c.frames, c.circles)      # not the last point's gap
+    assert c.gap(0.0, 0.0) == clearance(0.0, 0.0, c.frames, c.circles)
+    assert c.move(0.0, 0.0, 0.0, 0.0) == (0.0, 0.0, False) and c.count == 0

@@ -14,6 +14,15 @@ def test_default_shape_and_centres():
     assert g.thetas[9] == pytest.approx(math.radians(90))
 
 
+def test_extent_spans_the_cells():
+    # 1.05 m of 0.1 m cells rounds to 10 cells: the extent is where the cells end, not 1.05.
+    g = Grid(0.0, 1.05, -1.0, 1.0, cell=0.1)
+    assert g.extent == (g.x_min, g.x_max, g.y_min, g.y_max)
+    x_min, x_max, y_min, y_max = g.extent
+    assert (x_max - x_min, y_max - y_min) == pytest.approx((g.nx * g.cell, g.ny * g.cell))
+    assert x_max == pytest.approx(1.0) and (x_min, y_min) == (0.0, -1.0)
+
+
 def test_start_cell_is_17_2_10_one_based():
     g = Grid()
     index = g.index(1.65, 0.15, math.radians(90))

@@ -3,11 +3,13 @@ import math
 import numpy as np
 import pytest
 
+from lab4.cell_navigation import CellNavigator, angle_diff
 from lab4.landmark_sensing import (LandmarkScan, camera_range_bearing, lidar_distance, match_landmark,
-                                   rotation_to_see)
+                                   rotation_to_see, spin_scan)
 from lab4.maze_sim import MazeSimulation
-from lab4.maze_world import load_world
+from lab4.maze_world import StartPose, World, load_world
 from lab4.robot_interface import RecognizedObject
+from lab4.sim_robot import SimRobot
 
 
 @pytest.fixture(scope='module')
@@ -75,3 +77,31 @@ def test_rotation_to_see(task1):
     assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, skip=(0, 2, 3)) == pytest.approx(45.0 - half)
     # Seen landmarks do not count: without red (the last clockwise) it needs less.
     assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, skip=(1,), sign=-1.0) == pytest.approx(225.0 - half)
+
+
+@pytest.mark.parametrize('sign', [1.0, -1.0])
+def test_spin_scan_turns_the_chosen_way_until_every_landmark_is_seen(task1, sign):
+    robot = SimRobot(MazeSimulation(task1, StartPose(0.0, 0.0, 0.0)))
+    navigator = CellNavigator(robot)
+    robot.step()
+    headings, look = [], robot.get_recognition_objects
+
+    def looking():
+        headings.append(robot.get_compass_reading())
+        return look()
+    robot.get_recognition_objects = looking
+    asked = []
+    distances = spin_scan(robot, navigator, task1.landmarks, spin_sign=lambda seen: asked.append(seen) or sign)
+    truth = [math.hypot(l.x, l.y) for l in task1.landmarks]
+    assert distances == pytest.approx(truth, abs=0.01)
+    assert len(asked) == 1 and len(asked[0]) < len(task1.landmarks)   # from (0, 0) facing east not all in view
+    turns = np.sign([angle_diff(b, a) for a, b in zip(headings, headings[1:]) if b != a])
+    assert len(headings) > 2 and (turns == sign).all()
+
+
+def test_spin_scan_does_not_turn_without_landmarks(task1):
+    world = World(task1.walls)
+    robot = SimRobot(MazeSimulation(world, StartPose(0.0, 0.0, 0.0)))
+    distances = spin_scan(robot, CellNavigator(robot), world.landmarks,
+                          spin_sign=lambda seen: pytest.fail('no landmarks: no spin'))
+    assert distances.shape == (0,) and robot.get_time() == 0.0

@@ -135,3 +135,13 @@ def test_noise_parameters():
         noise_parameters('loud')
     with pytest.raises(ValueError, match='unknown noise parameter'):
         noise_parameters({'lidar_bias': 1})
+
+
+def test_every_sensor_reads_the_same_within_a_step_and_anew_after_a_teleport(task2):
+    sim = MazeSimulation(task2, StartPose(0.0, 0.0, math.pi / 2), seed=3, noise='noisy')
+    sim.set_wheel_velocities(5.0, 5.5)
+    sim.step()
+    first = (sim.compass(), sim.gps(), sim.lidar().copy())
+    assert (sim.compass(), sim.gps()) == first[:2] and np.array_equal(sim.lidar(), first[2])
+    sim.teleport(1.0, 0.0, 0.0)
+    assert sim.gps() == pytest.approx((1.0 + 0.02, 0.0, 0.0)) and sim.compass() != first[0]

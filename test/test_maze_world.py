@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from lab4.collision import ROBOT_RADIUS
-from lab4.maze_world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, is_world_path,
-                             load_fairis_xml, load_world, package_worlds, parse_fairis_xml,
+from lab4.maze_world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, default_world,
+                             is_world_path, load_fairis_xml, load_world, package_worlds, parse_fairis_xml,
                              parse_world_yaml, resolve_start)
 
 SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
@@ -110,6 +110,18 @@ def test_missing_start_list_is_an_error_only_when_needed(maze7):
     with pytest.raises(MazeError, match='no start positions'):
         world.start(0)
     assert maze7.start(0).x == -2.0
+
+
+def test_require_starts_names_the_world_without_starts(maze7):
+    text = '<world><wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/></world>'
+    with pytest.raises(MazeError, match='nostart.xml: no start positions'):
+        parse_fairis_xml(text, name='nostart.xml').require_starts()
+    maze7.require_starts()
+
+
+def test_default_world_of_each_task():
+    assert [default_world(t) for t in (1, '1', 2, '2', 'none')] == ['task1', 'task1', 'task2', 'task2', 'task1']
+    assert set(default_world(t) for t in (1, 2)) <= set(package_worlds())
 
 
 def test_missing_file(tmp_path):

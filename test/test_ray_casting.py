@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from lab4.maze_world import Landmark, Wall, World, load_world
-from lab4.ray_casting import cast_rays, landmark_circles, line_of_sight, wall_edges
+from lab4.ray_casting import cast_rays, frame_edges, landmark_circles, line_of_sight, wall_edges, wall_frames
 
 HALF = 0.006        # half the default wall width
 
@@ -66,3 +66,10 @@ def test_line_of_sight(task2):
     edges = wall_edges(task2.walls)
     assert line_of_sight(0.0, 0.0, 2.0, 0.0, edges)          # along the open row of cell 13
     assert not line_of_sight(0.0, 0.0, 0.0, 1.0, edges)      # through the wall y=0.5
+
+
+def test_frame_edges_are_the_wall_edges_and_a_ray_from_inside_a_wall_meets_its_far_side(task2):
+    assert np.array_equal(frame_edges(wall_frames(task2.walls)), wall_edges(task2.walls))
+    # From inside the wall y=0.5 (0.004 m above its segment) north: its face at y=0.506.
+    d = ranges(task2, 0.0, 0.504, [math.pi / 2])[0]
+    assert d == pytest.approx(0.506 - 0.504)

@@ -29,3 +29,10 @@ def test_median_range_skips_rays_without_a_hit():
     ranges[200] = np.inf
     assert lidar_median_range(ranges, math.pi / 2, math.radians(2.0)) == pytest.approx(0.49)
     assert lidar_median_range(ranges, 0.0, math.radians(2.0)) == math.inf
+
+
+def test_ray_angles_are_computed_once_and_read_only():
+    angles = lidar_ray_angles()
+    assert lidar_ray_angles() is angles
+    with pytest.raises(ValueError):
+        angles[0] = 0.0

@@ -40,9 +40,6 @@ class BagStream(object):
         self.events = events
         self.counts = counts
 
-    def __iter__(self):
-        return iter(self.events)
-
     def summary(self):
         c = self.counts
         parts = []
@@ -70,7 +67,8 @@ def _open(path):
         raise BagError('cannot read %s as a bag: %s' % (path, str(err).strip() or type(err).__name__))
 
 
-def read_bag(path, odom_topic='/odom', tag_topic='/tag_detections'):
+def read_bag(path, odom_topic=DEFAULT_TOPICS['odom_topic'],
+             tag_topic=DEFAULT_TOPICS['tag_topic']):
     """Read `path` and return a BagStream; raise BagError with a one-line reason on bad input.
 
     A topic given as None is neither required nor read (a caller that needs only detections).

@@ -51,9 +51,17 @@ class Collider(object):
         self.circles = landmark_circles(world.landmarks)
         self.count = 0
         self.in_contact = False
+        self._last = (None, None, None)     # x, y and gap of the last gap() call
 
     def gap(self, x, y):
-        return clearance(x, y, self.frames, self.circles)
+        # A step starts where the last one's final sample was (and an in-place turn samples
+        # only there): reuse that gap.
+        last_x, last_y, last_gap = self._last
+        if x == last_x and y == last_y:
+            return last_gap
+        gap = clearance(x, y, self.frames, self.circles)
+        self._last = (x, y, gap)
+        return gap
 
     def move(self, x0, y0, x1, y1):
         """Where the robot ends moving from (x0, y0) towards (x1, y1); updates the contact count."""

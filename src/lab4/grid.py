@@ -9,6 +9,10 @@ import math
 
 import numpy as np
 
+# The area of the tag maps, of the synthetic bag and of the filter's default grid:
+# x_min, x_max, y_min, y_max (m).
+AREA = (0.0, 10.0, 0.0, 8.0)
+
 
 class GridError(ValueError):
     """An unusable grid or a pose outside it; the message is one line meant for the user."""
@@ -17,7 +21,8 @@ class GridError(ValueError):
 class Grid(object):
     """A rectangular x-y extent cut into square cells, times `heading_bins` heading bins."""
 
-    def __init__(self, x_min=0.0, x_max=10.0, y_min=0.0, y_max=8.0, cell=0.1, heading_bins=36):
+    def __init__(self, x_min=AREA[0], x_max=AREA[1], y_min=AREA[2], y_max=AREA[3], cell=0.1,
+                 heading_bins=36):
         values = (x_min, x_max, y_min, y_max, cell)
         if not all(math.isfinite(v) for v in values):
             raise GridError('grid bounds and cell size must be finite numbers, got %s' % (values,))
@@ -51,6 +56,11 @@ class Grid(object):
     @property
     def size(self):
         return self.nx * self.ny * self.nk
+
+    @property
+    def extent(self):
+        """(x_min, x_max, y_min, y_max) of the grid's cells, m."""
+        return (self.x_min, self.x_max, self.y_min, self.y_max)
 
     def __repr__(self):
         return ('Grid(x %g..%g, y %g..%g, cell %g m, %d heading bins: %d x %d x %d)'

@@ -31,7 +31,10 @@ from lab4.measurement_model import MeasurementModel, reprojection_residuals, to_
 from lab4.motion_model import MotionModel
 from lab4.pose2d import between, compose
 
+# lab4.bag's start in the tag map's world frame (x m, y m, heading rad), and with the heading in
+# degrees as the command lines take it.
 START = (1.65, 0.15, math.radians(90.0))
+START_DEG = (START[0], START[1], math.degrees(START[2]))
 ESTIMATES = ('mean', 'cell')
 
 # kind: 'motion' or 'measurement'; stamp: s; index: 1-based (i, j, k) of the most likely cell;
@@ -115,14 +118,12 @@ class GridFilter(object):
         """Take an odometry pose; return the motion Step if it moved the belief, else None."""
         self.odom = (x, y, yaw)
         dx, dy, dtheta = self.pending
-        translate = math.hypot(dx, dy) >= self.translation_step
-        rotate = abs(dtheta) >= self.rotation_step
-        if not (translate or rotate):
+        distance = math.hypot(dx, dy)
+        if not (distance >= self.translation_step or abs(dtheta) >= self.rotation_step):
             return None
         started = time.perf_counter()
         # Turning is applied with every flush, even a small one: the heading's spread then grows
         # while driving too, so measurements can pull a drifting heading back (README).
-        distance = math.hypot(dx, dy)
         if distance:
             self.belief = self.motion.translate(self.belief, dx, dy)
         self.belief = self.motion.rotate(self.belief, dtheta, distance)
@@ -135,10 +136,15 @@ class GridFilter(object):
         """Take one detection array (robot frame); return the measurement Step, or None when it
         had no known tag or was skipped by the collapse guard."""
         started = time.perf_counter()
+        try:
+            updated = self._update(stamp, detections)
+        finally:
+            self.seconds['measurement'] += time.perf_counter() - started
+        return self._step('measurement', stamp, tuple(detections)) if updated else None
+
+    def _update(self, stamp, detections):
+        """Score `detections` into the belief; False when it had no known tag or collapsed."""
         seen = to_frame(self.pending, detections)
-        if self._likelihood is self.belief:
-            # The motion model hands its scratch arrays back as beliefs: never score into those.
-            self._likelihood = np.empty_like(self.belief)
         likelihood, used, unknown = self.measurement_model.likelihood(seen, out=self._likelihood)
         self.counts['unknown_tags'] += unknown
         self.counts['detections'] += used
@@ -150,8 +156,7 @@ class GridFilter(object):
                 self.unknown_ids.update(new)
         if likelihood is None:
             self.counts['no_known_tag'] += 1
-            self.seconds['measurement'] += time.perf_counter() - started
-            return None
+            return False
         posterior = np.multiply(self.belief, likelihood, out=likelihood)
         total = float(posterior.sum())
         # Below the smallest normal number 1 / total overflows the dtype (inf, then NaN belief).
@@ -159,16 +164,14 @@ class GridFilter(object):
             self.counts['collapsed'] += 1
             self.warn('%.3f: measurement of tags %s fits no state of the belief (posterior sum %r);'
                       ' skipped' % (stamp, [d[0] for d in detections], total))
-            self.seconds['measurement'] += time.perf_counter() - started
-            return None
+            return False
         posterior *= posterior.dtype.type((1.0 - self.floor) / total)
         if self.floor:
             posterior += posterior.dtype.type(self.floor / self.grid.size)
         # Swap buffers: the old belief becomes the next likelihood's scratch space.
         self._likelihood, self.belief = self.belief, posterior
         self.counts['measurement'] += 1
-        self.seconds['measurement'] += time.perf_counter() - started
-        return self._step('measurement', stamp, tuple(detections))
+        return True
 
     def run(self, events):
         """Feed bag events (OdomEvent / TagEvent) in order; yield every Step."""

@@ -101,3 +101,20 @@ class LandmarkScan(object):
         for index, (_, distance) in self._best.items():
             out[index] = distance
         return out
+
+
+def spin_scan(robot, navigator, landmarks, source='camera', spin_sign=lambda seen: 1.0):
+    """Landmark distances (LandmarkScan.distances) from what `robot` (a FairisRobot) sees where it
+    stands and, unless that is every landmark, during one full turn in place by `navigator` (a
+    CellNavigator) that stops as soon as it is; spin_sign(seen landmark indices) gives the turn's
+    direction (+1 CCW, -1 CW). No turn without landmarks."""
+    scan = LandmarkScan(landmarks, source)
+    lidar = source == 'lidar'
+
+    def look(_nav=None):
+        scan.add(robot.get_recognition_objects(), robot.get_lidar_range_image() if lidar else None)
+        return scan.complete
+
+    if not look():
+        navigator.rotate(spin_sign(scan.seen) * 360.0, on_step=look)
+    return scan.distances()

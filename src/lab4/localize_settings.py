@@ -23,7 +23,8 @@ def load_defaults(path=CONFIG):
         return yaml.safe_load(f)
 
 
-def _number(params, name):
+def number(params, name):
+    """params[name] as a float; SettingsError if it is not a finite number."""
     value = params[name]
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise SettingsError('parameter %s must be a finite number, got %r' % (name, value))
@@ -32,7 +33,7 @@ def _number(params, name):
 
 def optional_number(params, name, default):
     """params[name] as a float (SettingsError if it is not a finite number), or `default`."""
-    return _number(params, name) if name in params else float(default)
+    return number(params, name) if name in params else float(default)
 
 
 def non_negative(params, name, default, meaning=''):
@@ -55,7 +56,7 @@ def rviz_choice(params):
 
 def make_grid(params):
     """The Grid described by `params`."""
-    n = lambda name: _number(params, name)
+    n = lambda name: number(params, name)
     bins = params['heading_bins']
     if isinstance(bins, bool) or not isinstance(bins, int):
         raise SettingsError('parameter heading_bins must be an integer, got %r' % (bins,))
@@ -64,7 +65,7 @@ def make_grid(params):
 
 def filter_arguments(params):
     """GridFilter keyword arguments (SI units, radians) from `params` (degrees where named so)."""
-    n = lambda name: _number(params, name)
+    n = lambda name: number(params, name)
     rad = lambda name: math.radians(n(name))
     return dict(
         start=(n('start_x'), n('start_y'), rad('start_theta_deg')),

@@ -3,7 +3,7 @@
 Per step the commanded wheel speeds (clamped at 26 rad/s) drive the robot along an exact arc; the
 collider cuts any translation that would overlap a wall or landmark. Encoders count the wheels'
 commanded rotation (with slip the ground moves less or more than the encoders say). Sensors are
-read after a step: lidar and camera are computed lazily, once per step, only when read.
+read after a step: each is computed lazily, once per step, only when read.
 
 Noise is drawn from a numpy Generator seeded by (seed, step number, sensor), so a run's noise does
 not depend on which sensors a controller happens to read: the in-process robot and the ROS node,
@@ -17,7 +17,7 @@ from lab4.camera_recognition import Camera
 from lab4.collision import Collider
 from lab4.diff_drive import body_velocity, clamp_wheel_velocity, integrate_arc
 from lab4.maze_world import StartPose
-from lab4.ray_casting import cast_rays, landmark_circles, wall_edges
+from lab4.ray_casting import cast_rays, frame_edges
 from lab4.robot_interface import MAX_MOTOR_VELOCITY, TIMESTEP_MS, lidar_ray_angles
 
 STEP_SECONDS = TIMESTEP_MS / 1000.0
@@ -67,8 +67,7 @@ class MazeSimulation(object):
         self.max_time = max_time
         self.camera = camera or Camera()
         self.collider = Collider(world)
-        self.edges = wall_edges(world.walls)
-        self.circles = landmark_circles(world.landmarks)
+        self.edges = frame_edges(self.collider.frames)
         self.steps = 0
         self.ended = False
         self.left = self.right = 0.0
@@ -130,20 +129,30 @@ class MazeSimulation(object):
     def _rng(self, stream):
         return np.random.default_rng((self.seed, self.steps, stream))
 
+    def _once(self, sensor, read):
+        """read()'s value for this step: computed at the step's first read of `sensor`, then kept."""
+        if sensor not in self._cache:
+            self._cache[sensor] = read()
+        return self._cache[sensor]
+
     def lidar(self):
         """800 ranges in FAIRIS order (m; +inf for no return), computed once per step."""
-        if 'lidar' not in self._cache:
-            ranges = cast_rays(self.x, self.y, self.theta + LIDAR_ANGLES, self.edges, self.circles)
-            sigma = self.noise['lidar_sigma']
-            if sigma > 0.0:
-                ranges = ranges + sigma * self._rng(_LIDAR).standard_normal(ranges.shape)
-            ranges = np.round(ranges / LIDAR_RESOLUTION) * LIDAR_RESOLUTION
-            ranges[(ranges < LIDAR_MIN_RANGE) | (ranges > LIDAR_MAX_RANGE)] = np.inf
-            self._cache['lidar'] = ranges
-        return self._cache['lidar']
+        return self._once('lidar', self._lidar)
+
+    def _lidar(self):
+        ranges = cast_rays(self.x, self.y, self.theta + LIDAR_ANGLES, self.edges, self.collider.circles)
+        sigma = self.noise['lidar_sigma']
+        if sigma > 0.0:
+            ranges = ranges + sigma * self._rng(_LIDAR).standard_normal(ranges.shape)
+        ranges = np.round(ranges / LIDAR_RESOLUTION) * LIDAR_RESOLUTION
+        ranges[(ranges < LIDAR_MIN_RANGE) | (ranges > LIDAR_MAX_RANGE)] = np.inf
+        return ranges
 
     def compass(self):
         """Heading in whole degrees, FAIRIS convention: 0 east, 90 north, CCW, in [0, 360)."""
+        return self._once('compass', self._compass)
+
+    def _compass(self):
         degrees = math.degrees(self.theta)
         sigma = self.noise['compass_sigma']
         if sigma > 0.0:
@@ -151,12 +160,10 @@ class MazeSimulation(object):
         return int(round(degrees)) % 360
 
     def gps(self):
-        return (self.x + GPS_OFFSET * math.cos(self.theta),
-                self.y + GPS_OFFSET * math.sin(self.theta), GPS_HEIGHT)
+        return self._once('gps', lambda: (self.x + GPS_OFFSET * math.cos(self.theta),
+                                          self.y + GPS_OFFSET * math.sin(self.theta), GPS_HEIGHT))
 
     def recognitions(self):
         """[RecognizedObject] the camera recognises now, computed once per step."""
-        if 'camera' not in self._cache:
-            self._cache['camera'] = self.camera.recognise(self.x, self.y, self.theta,
-                                                          self.world.landmarks, self.edges)
-        return self._cache['camera']
+        return self._once('camera', lambda: self.camera.recognise(self.x, self.y, self.theta,
+                                                                  self.world.landmarks, self.edges))

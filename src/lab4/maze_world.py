@@ -53,6 +53,8 @@ class World(object):
             raise MazeError('%s: no walls, so there is no arena' % name)
         if not self.cell_size > 0:
             raise MazeError('%s: cell size %g m; it must be > 0' % (name, self.cell_size))
+        self.wall_segments = np.array([w[:4] for w in self.walls], dtype=float)   # (n, 4) x1, y1, x2, y2
+        self.wall_segments.flags.writeable = False
         self._check_walls()
         seg = self.wall_segments
         self.x_min, self.x_max = float(seg[:, [0, 2]].min()), float(seg[:, [0, 2]].max())
@@ -76,11 +78,6 @@ class World(object):
 
     def __ne__(self, other):
         return not self == other
-
-    @property
-    def wall_segments(self):
-        """(n, 4) array of x1, y1, x2, y2 per wall."""
-        return np.array([w[:4] for w in self.walls], dtype=float)
 
     @property
     def n_cells(self):
@@ -130,10 +127,14 @@ class World(object):
         """'1100'-style WNES string of a cell, as in the course's wall table."""
         return wall_string(self.wall_table[cell - 1])
 
-    def start(self, index):
-        """Start pose number `index` (0-based) of the file's start list."""
+    def require_starts(self):
+        """MazeError when the world lists no start positions."""
         if not self.starts:
             raise MazeError('%s: no start positions (<startPositions> is empty or missing)' % self.name)
+
+    def start(self, index):
+        """Start pose number `index` (0-based) of the file's start list."""
+        self.require_starts()
         if not 0 <= index < len(self.starts):
             raise MazeError('%s: start index %d out of range 0..%d' % (self.name, index, len(self.starts) - 1))
         return self.starts[index]
@@ -262,14 +263,21 @@ def parse_world_yaml(text, name='world'):
                               LANDMARK_RADIUS) for l in doc.get('landmarks') or []]
         starts = doc.get('starts') or []
         if isinstance(starts, dict):
-            # {each_cell: theta}: one start at every cell centre, in cell order, all facing theta
-            probe = World(walls, cell_size=cell_size, name=name)
+            # {each_cell: theta}: one start at every cell centre, in cell order, all facing theta;
+            # the centres are the world's own, so it gets its starts once it is built.
+            world = World(walls, landmarks, cell_size=cell_size, name=name)
             theta = float(starts['each_cell'])
-            starts = [(x, y, theta) for x, y in probe.cell_centers()]
+            world.starts = tuple(StartPose(float(x), float(y), theta) for x, y in world.cell_centers())
+            return world
         starts = [StartPose(*(float(v) for v in p[:3])) for p in starts]
     except (TypeError, ValueError, IndexError, KeyError) as err:
         raise MazeError('%s: malformed world file (%s: %s)' % (name, type(err).__name__, err))
     return World(walls, landmarks, starts, cell_size=cell_size, name=name)
+
+
+def default_world(task):
+    """The package world task `task` (1 or 2) runs in when none is given; task1 for no task."""
+    return 'task2' if str(task) == '2' else 'task1'
 
 
 def is_world_path(name_or_path):
@@ -301,8 +309,7 @@ def resolve_start(world, spec, rng):
     spec = str(spec).strip()
     kind, _, number = spec.partition(':')
     if kind == 'random' and not number:
-        if not world.starts:
-            world.start(0)      # raises the "no start positions" error
+        world.require_starts()
         pose = world.starts[int(rng.integers(len(world.starts)))]
     elif kind in ('index', 'cell') and number.strip().lstrip('-').isdigit():
         n = int(number)

@@ -67,6 +67,8 @@ class MotionModel(object):
         self.drift_noise = drift_noise
         self.cos = np.cos(grid.thetas)
         self.sin = np.sin(grid.thetas)
+        # circulant[k, k'] = kernel[k' - k]: the mass of bin k that lands in bin k'.
+        self._offsets = (np.arange(grid.nk)[None, :] - np.arange(grid.nk)[:, None]) % grid.nk
         self._spare = None
         self._tmp = None
 
@@ -84,7 +86,10 @@ class MotionModel(object):
         """Belief after driving (dx, dy) metres in the robot frame.
 
         The returned array may reuse the memory of `belief` (no allocation per step): use the
-        result, not the argument, afterwards. The same holds for rotate()."""
+        result, not the argument, afterwards. The same holds for rotate(). The model keeps its
+        own scratch arrays and only ever swaps `belief` with them, so a caller's other buffers
+        (GridFilter's likelihood) are never written: belief, likelihood and this model's spare
+        are three separate arrays."""
         g = self.grid
         # World displacement of each heading bin, in cells.
         sx = (self.cos * dx - self.sin * dy) / g.cell
@@ -107,9 +112,7 @@ class MotionModel(object):
         kernel[0] = 1.0
         for _ in range(n):
             kernel = w_zero * kernel + w_plus * np.roll(kernel, 1) + w_minus * np.roll(kernel, -1)
-        # circulant[k, k'] = kernel[k' - k]: the mass of bin k that lands in bin k'.
-        offsets = (np.arange(g.nk)[None, :] - np.arange(g.nk)[:, None]) % g.nk
-        circulant = kernel[offsets].astype(belief.dtype)
+        circulant = kernel[self._offsets].astype(belief.dtype)
         out, _ = self._buffers(belief)
         np.matmul(belief.reshape(-1, g.nk), circulant, out=out.reshape(-1, g.nk))
         self._spare = belief

@@ -21,7 +21,11 @@ def wall_frames(walls):
 
 def wall_edges(walls):
     """(4n, 4) segments x1, y1, x2, y2: the four sides of every wall's rectangle."""
-    frames = wall_frames(walls)
+    return frame_edges(wall_frames(walls))
+
+
+def frame_edges(frames):
+    """wall_edges from the walls' wall_frames, for a caller that has them already."""
     start, unit, length, half = frames[:, 0:2], frames[:, 2:4], frames[:, 4], frames[:, 5]
     normal = np.column_stack((-unit[:, 1], unit[:, 0]))
     back = start - half[:, np.newaxis] * unit
@@ -48,10 +52,12 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
         ex, ey = edges[:, 2] - edges[:, 0], edges[:, 3] - edges[:, 1]
         # A ray from outside a rectangle first meets a side that faces the origin: keep only the
         # sides with the origin strictly on their outer side (the corners run counter-clockwise).
-        facing = ax * ey - ay * ex < 0.0
-        if not facing.all() and _inside_none(x, y, edges):
-            ax, ay, ex, ey = ax[facing], ay[facing], ex[facing], ey[facing]
         num_t = ax * ey - ay * ex                        # cross(a, e), one per side
+        facing = num_t < 0.0
+        # From inside a rectangle (all four of its sides not facing; edges come four per
+        # rectangle, side k of every rectangle in block k) every side is kept: its far side is hit.
+        if not facing.all() and not (~facing).reshape(4, -1).all(axis=0).any():
+            ax, ay, ex, ey, num_t = ax[facing], ay[facing], ex[facing], ey[facing], num_t[facing]
         denom = dx * ey - dy * ex                        # cross(d, e)
         with np.errstate(divide='ignore', invalid='ignore'):
             t = num_t / denom                            # along the ray
@@ -69,16 +75,6 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
         np.minimum.at(best, ray[ahead], t[ahead])
     best[best > max_range] = np.inf
     return best
-
-
-def _inside_none(x, y, edges):
-    """True when (x, y) is inside no rectangle (edges come four per rectangle, side k of every
-    rectangle in block k)."""
-    n = len(edges) // 4
-    ax, ay = edges[:, 0] - x, edges[:, 1] - y
-    ex, ey = edges[:, 2] - edges[:, 0], edges[:, 3] - edges[:, 1]
-    inner = (ax * ey - ay * ex >= 0.0).reshape(4, n)
-    return not inner.all(axis=0).any()
 
 
 def line_of_sight(x0, y0, x1, y1, edges):

@@ -6,6 +6,7 @@ the MyRobot names below, `robot.experiment_supervisor.step(robot.timestep)` and 
 the Webots device handles `robot.rgb_camera`, `robot.lidar`, `robot.compass`.
 """
 import abc
+import functools
 import math
 from collections import namedtuple
 
@@ -20,10 +21,14 @@ MAX_MOTOR_VELOCITY = 26.0     # rad/s, FAIRIS clamps (and warns) beyond this
 LIDAR_RAYS = 800
 
 
+@functools.lru_cache(maxsize=None)
 def lidar_ray_angles(n_rays=LIDAR_RAYS):
     """Angle (rad, counter-clockwise from forward) of every ray of the FAIRIS range image: ray i
-    points 3.14 - i * 6.28 / (n - 1), so index 0 is backwards, 200 left, 400 forward, 600 right."""
-    return 3.14 - np.arange(n_rays) * 6.28 / (n_rays - 1)
+    points 3.14 - i * 6.28 / (n - 1), so index 0 is backwards, 200 left, 400 forward, 600 right.
+    Computed once per n_rays (every lidar_rays_toward call needs it), so read-only."""
+    angles = 3.14 - np.arange(n_rays) * 6.28 / (n_rays - 1)
+    angles.flags.writeable = False
+    return angles
 
 
 def lidar_rays_toward(bearing, half_width, n_rays=LIDAR_RAYS):

@@ -7,6 +7,7 @@ import time
 
 import numpy as np
 
+from lab4.maze_sim import STEP_SECONDS
 from lab4.sim_robot import SimRobot
 
 FRONT_RAYS = slice(300, 501)    # about +-45 degrees around forward (ray 400)
@@ -42,7 +43,7 @@ def in_process(world, sim_seconds, seed=0):
     robot = SimRobot.from_world(world, start='index:0', seed=seed)
     robot.set_left_motors_velocity(SPEED)
     robot.set_right_motors_velocity(SPEED * 0.5)
-    (_, wall) = measure(lambda: [robot.step(robot.timestep) for _ in range(int(sim_seconds / 0.032))])
+    (_, wall) = measure(lambda: [robot.step(robot.timestep) for _ in range(int(sim_seconds / STEP_SECONDS))])
     rows.append(('in-process, stepping only', robot.get_time(), wall, ''))
 
     robot = SimRobot.from_world(world, start='index:0', seed=seed)

@@ -16,16 +16,16 @@ from collections import namedtuple
 
 import numpy as np
 
+from lab4.grid import AREA
+from lab4.grid_filter import START
+from lab4.localize_settings import PKG_DIR
 from lab4.pose2d import between, compose, wrap
 from lab4.tag_map import TagMapError, load_tags
 
-PKG_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA_DIR = os.path.join(PKG_DIR, 'data')
 DEFAULT_TAGS = os.path.join(DATA_DIR, 'synthetic_tags.csv')
 TRUTH_HEADER = 'stamp,x,y,theta'
 
-# The area of the tag maps and of the filter's default grid: x_min, x_max, y_min, y_max (m).
-AREA = (0.0, 10.0, 0.0, 8.0)
 # A loop through the 10 m x 8 m area, from lab4.bag's start, that keeps tags in view.
 DEFAULT_WAYPOINTS = ((1.65, 2.6), (2.4, 5.6), (4.8, 6.6), (7.9, 6.4), (8.4, 3.9), (7.0, 1.5),
                      (5.2, 1.35))
@@ -60,7 +60,7 @@ Settings = namedtuple('Settings', [
 ])
 
 DEFAULTS = Settings(
-    start=(1.65, 0.15, math.radians(90.0)), waypoints=DEFAULT_WAYPOINTS, speed=0.2,
+    start=START, waypoints=DEFAULT_WAYPOINTS, speed=0.2,
     turn_rate=0.5, pause=1.0, tail=1.0, max_duration=600.0, start_stamp=1600000000.0,
     odom_rate=22.6, camera_rate=4.8, rate_jitter=0.3, latency=0.25, latency_sd=0.04,
     odom_scale=1.04, heading_bias=math.radians(2.0), odom_noise=0.02, fov=math.radians(62.0),
@@ -163,14 +163,6 @@ def robot_frame(pose, xyz):
     return forward, left, np.arctan2(left, forward)
 
 
-def visible(pose, xyz, settings):
-    """Mask of the tags the camera at `pose` can see: in its field of view and range."""
-    forward, left, bearing = robot_frame(pose, xyz)
-    distance = np.hypot(forward, left)
-    return ((distance >= settings.min_range) & (distance <= settings.max_range)
-            & (np.abs(bearing) <= settings.fov / 2.0))
-
-
 def detect(pose, ids, xyz, settings, rng):
     """The detections ((id, camera_x, camera_y, camera_z), ...) of one image taken at `pose`.
 
@@ -182,7 +174,10 @@ def detect(pose, ids, xyz, settings, rng):
     noise = rng.standard_normal((len(ids), 3))
     forward, left, bearing = robot_frame(pose, xyz)
     distance = np.hypot(forward, left)
-    seen = np.flatnonzero(visible(pose, xyz, settings) & (miss >= settings.miss) & (not blurred))
+    # In the camera's field of view and range.
+    visible = ((distance >= settings.min_range) & (distance <= settings.max_range)
+               & (np.abs(bearing) <= settings.fov / 2.0))
+    seen = np.flatnonzero(visible & (miss >= settings.miss) & (not blurred))
     seen = seen[np.argsort(distance[seen], kind='stable')][:settings.max_tags]
     r = distance[seen] + settings.range_noise * noise[seen, 0]
     b = bearing[seen] + settings.bearing_noise * noise[seen, 1]
@@ -230,14 +225,14 @@ def _time(seconds):
 
 def _odom_message(n, stamp, pose, twist):
     from nav_msgs.msg import Odometry
+    from lab4.nodes.ros_geometry import yaw_quaternion
     msg = Odometry()
     msg.header.seq = n
     msg.header.stamp = _time(stamp)
     msg.header.frame_id = 'odom'
     msg.child_frame_id = 'base_footprint'
     msg.pose.pose.position.x, msg.pose.pose.position.y = float(pose[0]), float(pose[1])
-    msg.pose.pose.orientation.z = math.sin(pose[2] / 2.0)
-    msg.pose.pose.orientation.w = math.cos(pose[2] / 2.0)
+    msg.pose.pose.orientation = yaw_quaternion(pose[2])
     msg.pose.covariance = ODOM_COVARIANCE
     msg.twist.twist.linear.x, msg.twist.twist.angular.z = float(twist[0]), float(twist[1])
     return msg

@@ -18,7 +18,7 @@ from lab4.cell_filter import best_cells
 from lab4.cell_navigation import HEADINGS, CellNavigator, SimulationEnded, angle_diff
 from lab4.coverage_planner import direction_between, plan_coverage
 from lab4.landmark_model import DEFAULT_SIGMA, cell_landmark_distances, cell_probabilities
-from lab4.landmark_sensing import SOURCES, LandmarkScan, rotation_to_see
+from lab4.landmark_sensing import SOURCES, rotation_to_see, spin_scan
 from lab4.task_log import TaskReport, format_cell_grid
 
 Task1Settings = namedtuple('Task1Settings', 'sigma distance_source max_entries_factor')
@@ -164,18 +164,8 @@ class Task1Controller(object):
         The spin goes the way that, were the robot in `expected_cell` (the walk's plan), would
         bring the unseen landmarks into view and then face `next_direction` soonest. Where the
         robot is, is still decided by the measurement alone."""
-        scan = LandmarkScan(self.world.landmarks, self.settings.distance_source)
-        lidar = self.settings.distance_source == 'lidar'
-
-        def look(_nav=None):
-            scan.add(self.robot.get_recognition_objects(),
-                     self.robot.get_lidar_range_image() if lidar else None)
-            return scan.complete
-
-        if not look():
-            self.navigator.rotate(self._spin_sign(scan.seen, expected_cell, next_direction) * 360.0,
-                                  on_step=look)
-        return scan.distances()
+        return spin_scan(self.robot, self.navigator, self.world.landmarks, self.settings.distance_source,
+                         lambda seen: self._spin_sign(seen, expected_cell, next_direction))
 
     def _spin_sign(self, seen, expected_cell, next_direction):
         if expected_cell is None:

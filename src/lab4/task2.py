@@ -18,8 +18,8 @@ from lab4.cell_filter import CellFilter, best_cells, entropy_bits
 from lab4.cell_navigation import BlockedMove, CellNavigator, SimulationEnded
 from lab4.coverage_planner import CoverageGraph
 from lab4.exploration import DepthFirstExplorer
-from lab4.landmark_model import cell_landmark_distances, cell_likelihood
-from lab4.landmark_sensing import LandmarkScan
+from lab4.landmark_model import cell_landmark_distances, cell_likelihood, normalise
+from lab4.landmark_sensing import spin_scan
 from lab4.maze_world import wall_string
 from lab4.task1 import landmark_names
 from lab4.task_log import TaskReport, format_cell_grid, plot_cell_series, plot_positions
@@ -130,11 +130,12 @@ def batch_run(robot, world, settings=Task2Settings()):
 def batch_totals(rows):
     """task_batch's totals line of Task 2."""
     converged = [r['converged_entry'] for r in rows if r['converged_entry'] != '']
-    enough = sum(1 for r in rows if r['distinct_cells'] >= min(15, r['reachable_cells']))
-    return ('totals: %d runs, >= 15 (or all reachable) cells on %d, collisions %d (runs with any: %d), '
+    min_cells = Task2Settings().min_cells       # batch_run's settings
+    enough = sum(1 for r in rows if r['distinct_cells'] >= min(min_cells, r['reachable_cells']))
+    return ('totals: %d runs, >= %d (or all reachable) cells on %d, collisions %d (runs with any: %d), '
             'truth in the maxima at every entry on %d, filter converged on %d/%d (entry median %s, max %s), '
             'revisits %d, sim time median %.2f s (max %.2f)' % (
-                len(rows), enough, sum(r['collisions'] for r in rows), sum(1 for r in rows if r['collisions']),
+                len(rows), min_cells, enough, sum(r['collisions'] for r in rows), sum(1 for r in rows if r['collisions']),
                 sum(1 for r in rows if r['truth_in_maxima_every_entry'] == 'true'), len(converged), len(rows),
                 '%g' % np.median(converged) if converged else '-', max(converged) if converged else '-',
                 sum(r['revisits'] for r in rows), float(np.median([r['sim_time_s'] for r in rows])),
@@ -231,9 +232,10 @@ class Task2Controller(object):
         new = self.explorer.position not in self.explorer.open
         self.explorer.observe(obs.walls)
         likelihood = self.model.likelihood(self.world.wall_table, obs.walls)
-        landmarks = self._measure_landmarks()
+        # Task 1's camera measurement: a spin in place until every landmark was seen (none without landmarks).
+        landmarks = spin_scan(self.robot, self.navigator, self.world.landmarks)
         likelihood = likelihood * cell_likelihood(self.landmark_distances, landmarks, self.settings.landmark_sigma)
-        measurement = likelihood / likelihood.sum()
+        measurement = normalise(likelihood)
         self.filter.update(likelihood)
         gps = self.robot.get_gps()
         entry = Task2Entry(len(self.entries) + 1, self.robot.get_time(), new, self.explorer.position, moved,
@@ -244,16 +246,6 @@ class Task2Controller(object):
         self.entries.append(entry)
         self._print(entry)
         self.report.entry(entry)
-
-    def _measure_landmarks(self):
-        """Distances to the landmarks from one spin in place (Task 1's camera measurement), stopping
-        as soon as every landmark has been seen; no spin in a world without landmarks."""
-        scan = LandmarkScan(self.world.landmarks)
-        scan.add(self.robot.get_recognition_objects())
-        if self.world.landmarks and not scan.complete:
-            self.navigator.rotate(360.0, on_step=lambda nav: scan.add(self.robot.get_recognition_objects())
-                                  or scan.complete)
-        return scan.distances()
 
     def _print(self, e):
         say = self.report.line

@@ -18,8 +18,8 @@ import numpy as np
 
 from lab4.command_line import Parser, non_negative_int
 from lab4.live_csv import LiveCsv
-from lab4.maze_sim import NOISE_PROFILES, MazeSimulation
-from lab4.maze_world import MazeError, check_start, load_world
+from lab4.maze_sim import NOISE_PROFILES, MazeSimulation, noise_parameters
+from lab4.maze_world import MazeError, check_start, default_world, load_world
 from lab4.sim_robot import SimRobot
 from lab4.task1 import Task1Controller
 from lab4.task2 import BATCH_COLUMNS as TASK2_COLUMNS, batch_run as run_task2, batch_totals as task2_totals
@@ -27,7 +27,6 @@ from lab4.task2 import BATCH_COLUMNS as TASK2_COLUMNS, batch_run as run_task2, b
 MAX_SIM_TIME = 900.0    # s: a run that is not done by then has gone wrong
 
 BatchTask = namedtuple('BatchTask', [
-    'default_world',    # world name when --world is not given
     'columns',          # CSV / table header
     'run',              # run(robot, world) -> row dict (without start_cell)
     'totals',           # totals(rows) -> the totals line
@@ -59,10 +58,10 @@ def _task1_totals(rows):
                 float(np.median(times)), min(times), max(times)))
 
 
-register('1', BatchTask('task1', ('start_cell', 'cells_covered', 'cells_total', 'entries',
-                                  'correct_entries', 'collisions', 'revisits', 'sim_time_s'),
+register('1', BatchTask(('start_cell', 'cells_covered', 'cells_total', 'entries',
+                         'correct_entries', 'collisions', 'revisits', 'sim_time_s'),
                         _run_task1, _task1_totals))
-register('2', BatchTask('task2', TASK2_COLUMNS, run_task2, task2_totals))
+register('2', BatchTask(TASK2_COLUMNS, run_task2, task2_totals))
 
 
 def parse_starts(text, n_starts):
@@ -124,13 +123,14 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.task not in TASKS:
         parser.error('unknown task %r (tasks: %s)' % (args.task, ', '.join(sorted(TASKS))))
-    if args.noise not in NOISE_PROFILES:
-        parser.error('unknown noise profile %r (profiles: %s)' % (args.noise, ', '.join(sorted(NOISE_PROFILES))))
+    try:
+        noise_parameters(args.noise)
+    except ValueError as err:
+        parser.error(str(err))
     task = TASKS[args.task]
     try:
-        world = load_world(args.world or task.default_world)
-        if not world.starts:
-            world.start(0)      # raises the "no start positions" error
+        world = load_world(args.world or default_world(args.task))
+        world.require_starts()
         starts = start_poses(world, parse_starts(args.starts, len(world.starts)))
         # Written as the runs end, so an interrupted batch leaves every finished run's row.
         out = LiveCsv(args.csv, task.columns, what='batch CSV') if args.csv else None

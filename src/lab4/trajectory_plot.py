@@ -13,12 +13,12 @@ import sys
 
 import numpy as np
 
+from lab4.bag_reader import DEFAULT_TOPICS
+from lab4.grid import AREA
+from lab4.grid_filter import START_DEG
 from lab4.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError, odometry_track,
                                    pose_at, position_error, read_columns)
 
-# Without a run file or flags: lab4.bag's start (x m, y m, heading deg) and the default grid.
-DEFAULT_START = (1.65, 0.15, 90.0)
-DEFAULT_EXTENT = (0.0, 10.0, 0.0, 8.0)
 RUN_FILE_SUFFIX = '.run.yaml'
 
 
@@ -224,11 +224,11 @@ def main(argv=None):
     parser.add_argument('--bag', help='the bag of the run: adds the odometry-only path')
     parser.add_argument('--start', type=float, nargs=3, metavar=('X', 'Y', 'DEG'),
                         help='start pose of the odometry-only path, m, m, degrees (default: the '
-                             'run file\'s, else %s %s %s)' % DEFAULT_START)
+                             'run file\'s, else %s %s %s)' % START_DEG)
     parser.add_argument('--extent', type=float, nargs=4,
                         metavar=('X_MIN', 'X_MAX', 'Y_MIN', 'Y_MAX'),
                         help='grid extent drawn as a frame, m (default: the run file\'s, else '
-                             '%s %s %s %s)' % DEFAULT_EXTENT)
+                             '%s %s %s %s)' % AREA)
     parser.add_argument('--colour', choices=('probability', 'time'), default='probability',
                         help='what colours the estimated path (%(default)s)')
     parser.add_argument('--out', help='PNG to write (default: the CSV with .png)')
@@ -236,14 +236,16 @@ def main(argv=None):
     info, problem = read_run_file(args.estimate)
     tags_path = args.tags or info.get('tags')
     bag = args.bag or info.get('bag')
-    start = args.start or info.get('start', DEFAULT_START)
-    extent = tuple(args.extent or info.get('extent', DEFAULT_EXTENT))
+    # Without a run file or flags: lab4.bag's start and the default grid.
+    start = args.start or info.get('start', START_DEG)
+    extent = tuple(args.extent or info.get('extent', AREA))
     lacking = [what for what, have in (('tags', tags_path), ('the odometry-only path', bag))
                if not have]
     try:
         tags = load_tags(tags_path) if tags_path else None
         # The run's odometry topic goes with the run's bag, not with one given by --bag.
-        topic = info.get('odom_topic', '/odom') if args.bag is None else '/odom'
+        default_topic = DEFAULT_TOPICS['odom_topic']
+        topic = info.get('odom_topic', default_topic) if args.bag is None else default_topic
         odometry = bag_odometry(bag, topic) if bag else None
         out = plot_run_files(args.estimate, tags=tags, odometry=odometry,
                              start=(start[0], start[1], math.radians(start[2])),

@@ -14,10 +14,13 @@ from collections import namedtuple
 
 import numpy as np
 
-from lab4.grid import Grid, GridError
+from lab4.bag_reader import DEFAULT_TOPICS, BagError, OdomEvent, read_bag
+from lab4.grid import AREA, Grid, GridError
+from lab4.grid_filter import START_DEG
 from lab4.pose2d import compose, wrap
+from lab4.trajectory_log import HEADER
 
-ESTIMATE_COLUMNS = ('stamp', 'i', 'j', 'k', 'x', 'y', 'theta', 'probability')
+ESTIMATE_COLUMNS = tuple(HEADER.split(','))
 TRUTH_COLUMNS = ('stamp', 'x', 'y', 'theta')
 
 Score = namedtuple('Score', 'steps outside median p95 max heading_median_deg cell_or_neighbour')
@@ -113,7 +116,6 @@ def format_score(s):
 
 def odometry_poses(events):
     """The OdomEvents among bag events as an (n, 4) array: stamp, x, y, yaw (odom frame)."""
-    from lab4.bag_reader import OdomEvent
     return np.array([tuple(e) for e in events if isinstance(e, OdomEvent)],
                     dtype=float).reshape(-1, 4)
 
@@ -125,10 +127,9 @@ def odometry_track(odom, start):
     return {'stamp': odom[:, 0], 'x': x, 'y': y, 'theta': theta}
 
 
-def bag_odometry(bag_path, odom_topic='/odom'):
+def bag_odometry(bag_path, odom_topic=DEFAULT_TOPICS['odom_topic']):
     """odometry_poses of the bag at `bag_path` (its detections are not needed); ScoreError when
     it cannot be read or has no usable odometry."""
-    from lab4.bag_reader import BagError, read_bag
     try:
         odom = odometry_poses(read_bag(bag_path, odom_topic, tag_topic=None).events)
     except BagError as err:
@@ -157,11 +158,11 @@ def main(argv=None):
     parser.add_argument('estimate', help='trajectory CSV of the filter (the node\'s output:=)')
     parser.add_argument('truth', help='ground-truth CSV (e.g. data/synthetic_truth.csv)')
     parser.add_argument('--cell', type=float, default=0.1, help='grid cell size, m (%(default)s)')
-    parser.add_argument('--extent', type=float, nargs=4, default=(0.0, 10.0, 0.0, 8.0),
+    parser.add_argument('--extent', type=float, nargs=4, default=AREA,
                         metavar=('X_MIN', 'X_MAX', 'Y_MIN', 'Y_MAX'), help='grid extent, m')
     parser.add_argument('--odometry', metavar='BAG',
                         help='also score odometry alone from BAG, on a second line')
-    parser.add_argument('--start', type=float, nargs=3, default=(1.65, 0.15, 90.0),
+    parser.add_argument('--start', type=float, nargs=3, default=START_DEG,
                         metavar=('X', 'Y', 'DEG'), help='start pose for --odometry')
     args = parser.parse_args(argv)
     try:

@@ -23,12 +23,12 @@ def transform_tags_to_robot_frame(detections):
 
 def main(argv=None):
     """Print every tag detection of a bag in the robot frame, one line per detection."""
-    from lab4.bag_reader import BagError, TagEvent, read_bag
+    from lab4.bag_reader import DEFAULT_TOPICS, BagError, TagEvent, read_bag
 
     parser = argparse.ArgumentParser(
         prog='transformation', description='Print the AprilTag detections of a bag in the robot frame.')
     parser.add_argument('bag', help='path to a lab4-style bag')
-    parser.add_argument('--tag-topic', default='/tag_detections')
+    parser.add_argument('--tag-topic', default=DEFAULT_TOPICS['tag_topic'])
     args = parser.parse_args(argv)
     try:
         # Detections only: a bag without odometry is fine here.

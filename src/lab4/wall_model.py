@@ -6,6 +6,8 @@ E and S of P(z_d | wall_d): 0.8 to see a wall that is there, 0.6 to see an openi
 """
 import numpy as np
 
+from lab4.landmark_model import normalise
+
 
 class WallSensorModel(object):
     """P(z = wall | wall) = p_wall_given_wall, P(z = no wall | no wall) = p_open_given_open."""
@@ -28,6 +30,5 @@ class WallSensorModel(object):
 
     def measurement_probabilities(self, wall_table, observed):
         """P(cell | z) from this measurement alone (uniform prior): the normalised likelihood."""
-        like = self.likelihood(wall_table, observed)
-        return like / like.sum()
+        return normalise(self.likelihood(wall_table, observed))
 

@@ -80,7 +80,7 @@ class GridLocalizationNode(object):
             subscribers = int(optional_number(p, 'wait_for_subscribers', 0))
             grace = non_negative(p, 'watch_grace', 30.0)
             rviz_choice(p)   # the launch file acts on it; a typo must not pass for "false"
-            display = LocalizationDisplay(grid, tags)
+            display = LocalizationDisplay(grid, tags, p)
             log = TrajectoryLog(output)
         except INPUT_ERRORS as err:
             print('error: %s' % err, file=sys.stderr, flush=True)
@@ -91,7 +91,7 @@ class GridLocalizationNode(object):
         waited = self._wait_for_subscribers(subscribers)
         with log:
             interrupted = self._loop(stream, localizer, log, display, residuals, rate, progress)
-        self._write_run_file(output, bag, tags_path, display.extent)
+        self._write_run_file(output, bag, tags_path, grid.extent)
         plot = display.finish(output, odometry_poses(stream.events), localizer.start)
         say('# trajectory %s%s' % (output, ', plot %s' % plot if plot else ''))
         say(summary_line(localizer.counts, residuals.summary(), time.time() - started - waited,

@@ -19,7 +19,7 @@ from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from lab4.localize_settings import optional_number
+from lab4.localize_settings import number
 from lab4.nodes.ros_geometry import planar_pose, yaw_quaternion
 from lab4.pose2d import between, compose, wrap
 from lab4.trajectory_plot import plot_run_files
@@ -74,19 +74,19 @@ class Throttle(object):
 class LocalizationDisplay(object):
     """Publishes the filter's state for rviz; see README "Watching it in rviz / plots"."""
 
-    def __init__(self, grid, tags):
+    def __init__(self, grid, tags, params):
+        """`params`: the node's parameters (config/localize.yaml under the launch file's), which
+        hold the display_* / heavy_* throttles, path_spacing, ray_hold and belief_decades."""
         self.grid = grid
         self.tags = dict(tags)
-        params = rospy.get_param('~', {})
-        def param(name, default):
-            return optional_number(params, name, default)
-        light = (param('display_period', 0.1), param('display_wall_period', 0.04))
+        param = lambda name: number(params, name)
+        light = (param('display_period'), param('display_wall_period'))
         self.light = Throttle(*light)
         self.ray_throttle = Throttle(*light)
-        self.heavy = Throttle(param('heavy_period', 0.5), param('heavy_wall_period', 0.2))
-        self.spacing = param('path_spacing', 0.05)
-        self.ray_hold = param('ray_hold', 0.5)
-        self.decades = param('belief_decades', 8.0)
+        self.heavy = Throttle(param('heavy_period'), param('heavy_wall_period'))
+        self.spacing = param('path_spacing')
+        self.ray_hold = param('ray_hold')
+        self.decades = param('belief_decades')
         self.tag_pub = rospy.Publisher('tag_markers', MarkerArray, queue_size=1, latch=True)
         self.belief_pub = rospy.Publisher('belief', OccupancyGrid, queue_size=1, latch=True)
         self.estimate_path_pub = rospy.Publisher('estimate_path', Path, queue_size=1, latch=True)
@@ -161,16 +161,10 @@ class LocalizationDisplay(object):
         self._publish_heavy(force=True)
         try:
             return plot_run_files(csv_path, tags=self.tags, odometry=odometry, start=start,
-                                  extent=self.extent)
+                                  extent=self.grid.extent)
         except (ScoreError, OSError) as err:
             rospy.logwarn('no plot of %s: %s', csv_path, err)
             return None
-
-    @property
-    def extent(self):
-        """(x_min, x_max, y_min, y_max) of the grid's cells, m."""
-        g = self.grid
-        return (g.x_min, g.x_min + g.nx * g.cell, g.y_min, g.y_min + g.ny * g.cell)
 
     def _append(self, path, pose, spacing):
         """Keep a path pose every `spacing` metres (or on a turn): a path message of every step

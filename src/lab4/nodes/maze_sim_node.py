@@ -11,6 +11,7 @@ Two ways to advance time:
 Every step, in both modes, publishes all sensors and /clock; rviz markers go out at most
 `~display_rate` times per wall second.
 """
+import copy
 import sys
 import threading
 import time
@@ -26,7 +27,7 @@ from std_msgs.msg import Float64, Header, UInt32
 from lab4.diff_drive import wheel_velocities
 from lab4.maze_sim import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_SECONDS,
                            MazeSimulation)
-from lab4.maze_world import MazeError, load_world, resolve_start
+from lab4.maze_world import MazeError, default_world, load_world, resolve_start
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
 from lab4.nodes.maze_markers import MazeMarkers
 from lab4.nodes.ros_params import typed_param, user_world
@@ -34,11 +35,6 @@ from lab4.nodes.ros_geometry import yaw_quaternion
 from lab4.srv import Step, StepResponse
 
 WHEEL_JOINTS = ['front_left_wheel', 'front_right_wheel', 'rear_left_wheel', 'rear_right_wheel']
-
-
-def default_world(task):
-    """The world a task runs in when none is given."""
-    return 'task2' if str(task) == '2' else 'task1'
 
 
 def recognition_msgs(objects):
@@ -77,6 +73,7 @@ class MazeSimNode(object):
         self.collisions_logged = 0
         self._anchor = None
         self._last_display = -np.inf
+        self._state = (None, None)      # ((step, ended), SensorState of that step)
 
         self.pub_scan = rospy.Publisher('scan', LaserScan, queue_size=10)
         self.pub_encoders = rospy.Publisher('wheel_encoders', JointState, queue_size=10)
@@ -126,7 +123,10 @@ class MazeSimNode(object):
             for _ in range(req.steps):
                 if not self._advance():
                     break
-            return StepResponse(self.state_msg())
+            # Publishing wrote the topic's seq into the shared message's header; the reply has its own.
+            state = copy.copy(self.state_msg())
+            state.header = self.header(self.robot_frame)
+            return StepResponse(state)
 
     # --- stepping -----------------------------------------------------------------------------
     def _advance(self):
@@ -166,11 +166,15 @@ class MazeSimNode(object):
         return Header(stamp=rospy.Time.from_sec(self.sim.time), frame_id=frame)
 
     def state_msg(self):
+        """The SensorState of the current step, built once per step for the topic and the step reply."""
         sim = self.sim
-        return SensorState(header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar().tolist(),
-                           compass=sim.compass(), encoders=list(sim.encoders), gps=Point(*sim.gps()),
-                           recognitions=recognition_msgs(sim.recognitions()),
-                           collisions=sim.collisions, ended=sim.ended)
+        key = (sim.steps, sim.ended)      # a step that fails only sets ended
+        if self._state[0] != key:
+            self._state = (key, SensorState(
+                header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar().tolist(),
+                compass=sim.compass(), encoders=list(sim.encoders), gps=Point(*sim.gps()),
+                recognitions=recognition_msgs(sim.recognitions()), collisions=sim.collisions, ended=sim.ended))
+        return self._state[1]
 
     def publish_step(self):
         sim = self.sim

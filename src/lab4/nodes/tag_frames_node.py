@@ -4,7 +4,7 @@ import sys
 import rospy
 from geometry_msgs.msg import Point
 
-from lab4.bag_reader import BagError, TagEvent, read_bag
+from lab4.bag_reader import DEFAULT_TOPICS, BagError, TagEvent, read_bag
 from lab4.msg import TagObservation
 from lab4.nodes.ros_params import user_path
 
@@ -14,8 +14,8 @@ class TagFramesNode(object):
 
     def __init__(self):
         self.bag = rospy.get_param('~bag', None)
-        self.odom_topic = rospy.get_param('~odom_topic', '/odom')
-        self.tag_topic = rospy.get_param('~tag_topic', '/tag_detections')
+        self.odom_topic = rospy.get_param('~odom_topic', DEFAULT_TOPICS['odom_topic'])
+        self.tag_topic = rospy.get_param('~tag_topic', DEFAULT_TOPICS['tag_topic'])
         self.frame_id = rospy.get_param('~frame_id', 'base_footprint')
         self.pub = rospy.Publisher('tags_robot', TagObservation, queue_size=1000)
 

@@ -18,8 +18,9 @@ class Task1Node(task_node.TaskNode):
         self.publish('task1', e.probabilities, e.best_cells, e.estimate, e.gps, sorted(e.visited), e.sim_time)
 
     def plot(self):
-        plot_positions(self.plot_path, self.world, [e.estimate for e in self.entries],
-                       [e.gps for e in self.entries], [is_correct(e) for e in self.entries],
+        entries = self.controller.entries
+        plot_positions(self.plot_path, self.world, [e.estimate for e in entries],
+                       [e.gps for e in entries], [is_correct(e) for e in entries],
                        'Task 1, %s: estimated vs GPS' % self.world.name)
         return 'plot: %s' % self.plot_path
 

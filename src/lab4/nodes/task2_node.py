@@ -21,14 +21,15 @@ class Task2Node(task_node.TaskNode):
 
     def publish_entry(self, e):
         # Visited: the filter's unique best cells so far.
-        visited = sorted(set(x.posterior_best[0] for x in self.entries if len(x.posterior_best) == 1))
+        visited = sorted(set(x.posterior_best[0] for x in self.controller.entries
+                             if len(x.posterior_best) == 1))
         for label, probabilities, best in (('task2/measurement', e.measurement, e.measurement_best),
                                            ('task2/posterior', e.posterior, e.posterior_best)):
             self.publish(label, probabilities, best, self.world.cell_center(best[0]), e.gps, visited,
                          e.sim_time)
 
     def plot(self):
-        plot_run(self.world, self.entries, self.plot_path, self.positions_path)
+        plot_run(self.world, self.controller.entries, self.plot_path, self.positions_path)
         return 'plots: %s, %s' % (self.plot_path, self.positions_path)
 
 

@@ -13,7 +13,7 @@ import rospkg
 import rospy
 from geometry_msgs.msg import Point
 
-from lab4.maze_world import MazeError, load_world
+from lab4.maze_world import MazeError, default_world, load_world
 from lab4.msg import CellProbabilities
 from lab4.nodes.ros_params import ParamError, typed_param, user_path, user_world
 from lab4.nodes.ros_robot import RosRobot
@@ -44,7 +44,7 @@ class TaskNode(TaskReport):
 
     def __init__(self):
         name = 'task%d' % self.task
-        self.world = load_world(user_world(rospy.get_param('~world', name)))
+        self.world = load_world(user_world(rospy.get_param('~world', default_world(self.task))))
         self.log_path = output_path('~log_csv', name + '_log.csv')
         self.plot_path = output_path('~plot_png', name + '_log.png')
         self.pub = rospy.Publisher('cell_probabilities', CellProbabilities, queue_size=100, latch=True)
@@ -54,13 +54,11 @@ class TaskNode(TaskReport):
         except ValueError as err:  # a setting out of range, or a world the task cannot use
             raise MazeError('%s: %s' % (rospy.get_name().lstrip('/'), err))
         self.log = RunLog(self.log_path, self.log_columns)
-        self.entries = []
 
     def line(self, text):
         print(text, flush=True)
 
     def entry(self, e):
-        self.entries.append(e)
         self.log.write(self.log_row(e))
         self.publish_entry(e)
 
@@ -78,13 +76,13 @@ class TaskNode(TaskReport):
         raise NotImplementedError
 
     def plot(self):
-        """Draw the task's figures from self.entries; the console line that names them."""
+        """Draw the task's figures from self.controller.entries; the console line that names them."""
         raise NotImplementedError
 
     def finish(self, result):
         self.log.close()
         self.line('run log: %s (%d entries)' % (self.log_path, self.log.rows))
-        if self.entries:
+        if self.controller.entries:
             try:
                 self.line(self.plot())
             except TaskLogError as err:
