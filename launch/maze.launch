@@ -18,7 +18,7 @@
   <node pkg="lab4" type="maze_simulator" name="maze_sim" output="screen" required="true"
         launch-prefix="$(find lab4)/scripts/repeat_last_line --on-failure-only">
     <param name="world" value="$(arg world_used)"/>
-    <!-- Nodes run in ROS_HOME: relative world and output paths are taken from here (ros_params.user_path). -->
+    <!-- Nodes run in ROS_HOME: relative world and output paths are taken from here (lab4.nodes.params.user_path). -->
     <param name="launch_dir" value="$(optenv PWD)"/>
     <param name="start" type="str" value="$(arg start)"/>
     <param name="task" type="str" value="$(arg task)"/>

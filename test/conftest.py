@@ -30,7 +30,7 @@ def lab4_bag(course_data):
 def lying_gps():
     """A SimRobot type whose GPS is 7 m off: a maze controller that steered or localized by the GPS
     would do something else with it (test_task1, test_task2)."""
-    from lab4.sim_robot import SimRobot
+    from lab4.maze.sim_robot import SimRobot
 
     class LyingGps(SimRobot):
         def get_gps(self):

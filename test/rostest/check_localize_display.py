@@ -15,9 +15,9 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid, Path
 from visualization_msgs.msg import Marker, MarkerArray
 
+from lab4.localization.tag_map import load_tags
+from lab4.localization.trajectory_log import read_trajectory
 from lab4.msg import PoseEstimate
-from lab4.tag_map import load_tags
-from lab4.trajectory_log import read_trajectory
 from localize_run import remove_run_files, wait_until_quiet
 
 # The filter node publishes its printed estimate here; its parameters hold the grid.

@@ -11,8 +11,8 @@ import rostest
 import rosgraph
 from xmlrpc.client import ServerProxy
 
+from lab4.localization.trajectory_log import read_trajectory
 from lab4.msg import PoseEstimate
-from lab4.trajectory_log import read_trajectory
 from localize_run import remove_run_files
 
 NODE = '/grid_localization'

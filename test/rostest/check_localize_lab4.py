@@ -6,8 +6,8 @@ import unittest
 import rospy
 import rostest
 
+from lab4.localization.trajectory_log import read_trajectory
 from lab4.msg import PoseEstimate
-from lab4.trajectory_log import read_trajectory
 from localize_run import remove_run_files, wait_until_quiet
 
 

@@ -14,8 +14,8 @@ import numpy as np
 import rospy
 import rostest
 
-from lab4 import trajectory_score as ts
-from lab4.grid import Grid
+from lab4.localization import trajectory_score as ts
+from lab4.localization.grid import Grid
 from lab4.msg import PoseEstimate
 from localize_run import remove_run_files, wait_until_quiet
 

@@ -13,7 +13,7 @@ import rospy
 import rostest
 
 from lab4.msg import PoseEstimate
-from lab4.nodes.node_watch import node_answers
+from lab4.nodes.watch import node_answers
 from localize_run import remove_run_files, wait_until_quiet
 
 NODE, WATCHED = '/grid_localization', '/rviz_stand_in'

@@ -11,9 +11,9 @@ import rospy
 import rostest
 from sensor_msgs.msg import LaserScan
 
-from lab4.nodes.ros_robot import RosRobot
-from lab4.robot_interface import AXLE_LENGTH, WHEEL_RADIUS
-from lab4.sim_robot import SimRobot
+from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
+from lab4.maze.sim_robot import SimRobot
+from lab4.nodes.robot import RosRobot
 
 TWIN = SimRobot.from_world('task2', start='cell:13')     # what maze_sim.test launches
 

@@ -20,9 +20,9 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from lab4.maze_sim import GPS_OFFSET, STEP_SECONDS
+from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
+from lab4.maze.simulation import GPS_OFFSET, STEP_SECONDS
 from lab4.msg import SensorState
-from lab4.robot_interface import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
 
 WAIT = 10.0          # wall s for a command to show in the published steps
 DRIVE_STEPS = 12     # steps a command runs before the checker stops it

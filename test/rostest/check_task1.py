@@ -6,7 +6,7 @@ import unittest
 import rospy
 import rostest
 
-from lab4.maze_world import load_world
+from lab4.maze.world import load_world
 from task_run import watch_task_run
 
 

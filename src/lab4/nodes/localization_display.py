@@ -19,11 +19,11 @@ from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from lab4.localize_settings import number
-from lab4.nodes.ros_geometry import planar_pose, yaw_quaternion
-from lab4.pose2d import between, compose, wrap
-from lab4.trajectory_plot import plot_run_files
-from lab4.trajectory_score import ScoreError
+from lab4.common.pose2d import between, compose, wrap
+from lab4.localization.settings import number
+from lab4.localization.trajectory_plot import plot_run_files
+from lab4.localization.trajectory_score import ScoreError
+from lab4.nodes.geometry import planar_pose, yaw_quaternion
 
 # REP 105 frames; the bag's odometry is odom -> base_footprint.
 MAP_FRAME, ODOM_FRAME, BASE_FRAME = 'map', 'odom', 'base_footprint'

@@ -10,8 +10,8 @@ from geometry_msgs.msg import Point, Vector3
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from lab4.collision import ROBOT_RADIUS
-from lab4.nodes.ros_geometry import planar_pose
+from lab4.maze.collision import ROBOT_RADIUS
+from lab4.nodes.geometry import planar_pose
 
 WALL_HEIGHT = 0.5
 TRAIL_SPACING = 0.02      # m between GPS trail points

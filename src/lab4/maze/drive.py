@@ -1,0 +1,41 @@
+"""Differential-drive kinematics of the ROSbot as FAIRIS models it (skid steer as two wheels).
+
+Wheel angular velocities (rad/s, positive forward) map to a body velocity; a pose moves along the
+exact arc for one step, so a straight drive or a spin in place integrates without drift.
+"""
+import math
+
+from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
+
+
+def clamp_wheel_velocity(velocity, limit=MAX_MOTOR_VELOCITY):
+    """(velocity clamped to +-limit, whether it had to be changed); NaN is no command: 0."""
+    velocity = float(velocity)
+    if math.isnan(velocity):
+        return 0.0, True
+    clamped = max(-limit, min(limit, velocity))
+    return clamped, clamped != velocity
+
+
+def body_velocity(left, right, wheel_radius=WHEEL_RADIUS, axle_length=AXLE_LENGTH):
+    """(forward speed m/s, turn rate rad/s counter-clockwise) of wheel speeds in rad/s."""
+    v_left, v_right = left * wheel_radius, right * wheel_radius
+    return 0.5 * (v_left + v_right), (v_right - v_left) / axle_length
+
+
+def wheel_velocities(linear, angular, wheel_radius=WHEEL_RADIUS, axle_length=AXLE_LENGTH):
+    """(left, right) wheel speeds in rad/s for a body velocity: the inverse of `body_velocity`."""
+    half = 0.5 * angular * axle_length
+    return (linear - half) / wheel_radius, (linear + half) / wheel_radius
+
+
+def integrate_arc(x, y, theta, linear, angular, dt):
+    """Pose after driving at constant (linear, angular) for dt seconds along the exact arc."""
+    dtheta = angular * dt
+    if abs(dtheta) < 1e-9:
+        return x + linear * dt * math.cos(theta), y + linear * dt * math.sin(theta), theta
+    radius = linear / angular
+    new_theta = theta + dtheta
+    return (x + radius * (math.sin(new_theta) - math.sin(theta)),
+            y - radius * (math.cos(new_theta) - math.cos(theta)),
+            new_theta)

@@ -1,0 +1,339 @@
+"""The FAIRIS maze world: walls, landmarks and start poses, and the cell grid derived from them.
+
+A world comes from a FAIRIS maze XML file (`load_fairis_xml`), from one of the package's own world
+files under data/worlds/ (`load_world('task1')`, YAML, see data/worlds/README.md), or is built
+directly (`World(...)`).
+Cells are square (1 m in the course mazes), numbered 1..rows*cols row-major from the north-west
+corner; the arena is the bounding box of the walls. Nothing here assumes 5x5.
+"""
+import math
+import os
+import xml.etree.ElementTree as ET
+from collections import namedtuple
+
+import numpy as np
+import yaml
+
+from lab4.common.paths import package_path
+from lab4.maze.collision import ROBOT_RADIUS, footprint_overlaps
+
+WORLDS_DIR = package_path('data', 'worlds')
+DEFAULT_WALL_WIDTH = 0.012
+LANDMARK_RADIUS = 0.25
+MAX_CELLS_PER_SIDE = 100    # the wall table and the planners hold arrays over all cells
+
+Wall = namedtuple('Wall', 'x1 y1 x2 y2 width')
+Landmark = namedtuple('Landmark', 'x y height color radius')   # color: (r, g, b) in 0..1
+StartPose = namedtuple('StartPose', 'x y theta')               # theta: rad, CCW from +x (east)
+
+# Wall-table order, and each direction as a unit vector (x east, y north).
+DIRECTIONS = ('W', 'N', 'E', 'S')
+DIRECTION_VECTORS = {'W': (-1, 0), 'N': (0, 1), 'E': (1, 0), 'S': (0, -1)}
+
+
+def wall_string(walls):
+    """'1100'-style WNES string of four wall flags, as the course writes wall configurations."""
+    return ''.join('1' if w else '0' for w in walls)
+
+
+class MazeError(Exception):
+    """A maze that cannot be used; the message is one line meant for the user."""
+
+
+class World(object):
+    """Walls, landmarks and starts of one arena, with its cell grid and WNES wall table."""
+
+    def __init__(self, walls, landmarks=(), starts=(), cell_size=1.0, name='world'):
+        self.walls = tuple(walls)
+        self.landmarks = tuple(landmarks)
+        self.starts = tuple(starts)
+        self.cell_size = float(cell_size)
+        self.name = name
+        if not self.walls:
+            raise MazeError('%s: no walls, so there is no arena' % name)
+        if not self.cell_size > 0:
+            raise MazeError('%s: cell size %g m; it must be > 0' % (name, self.cell_size))
+        self.wall_segments = np.array([w[:4] for w in self.walls], dtype=float)   # (n, 4) x1, y1, x2, y2
+        self.wall_segments.flags.writeable = False
+        self._check_walls()
+        seg = self.wall_segments
+        self.x_min, self.x_max = float(seg[:, [0, 2]].min()), float(seg[:, [0, 2]].max())
+        self.y_min, self.y_max = float(seg[:, [1, 3]].min()), float(seg[:, [1, 3]].max())
+        cols = (self.x_max - self.x_min) / self.cell_size
+        rows = (self.y_max - self.y_min) / self.cell_size
+        if not (cols <= MAX_CELLS_PER_SIDE and rows <= MAX_CELLS_PER_SIDE):
+            raise MazeError('%s: the walls span %.3g x %.3g m, more than the %d x %d cells of %.3g m '
+                            'a world may have' % (name, self.x_max - self.x_min, self.y_max - self.y_min,
+                                                  MAX_CELLS_PER_SIDE, MAX_CELLS_PER_SIDE, self.cell_size))
+        if min(cols, rows) < 1 or abs(cols - round(cols)) > 1e-6 or abs(rows - round(rows)) > 1e-6:
+            raise MazeError('%s: the walls span %.3g x %.3g m, not a whole number of %.3g m cells'
+                            % (name, self.x_max - self.x_min, self.y_max - self.y_min, self.cell_size))
+        self.cols, self.rows = int(round(cols)), int(round(rows))
+        self.wall_table = self._compute_wall_table()
+
+    def __eq__(self, other):
+        return (isinstance(other, World) and self.walls == other.walls
+                and self.landmarks == other.landmarks and self.starts == other.starts
+                and self.cell_size == other.cell_size)
+
+    def __ne__(self, other):
+        return not self == other
+
+    @property
+    def n_cells(self):
+        return self.rows * self.cols
+
+    def cell_center(self, cell):
+        """Centre (x, y) of 1-based cell number `cell`."""
+        self._check_cell(cell)
+        return self._centre(*divmod(cell - 1, self.cols))
+
+    def cell_centers(self):
+        """(n_cells, 2) array of every cell centre, index c-1 for cell c."""
+        return np.column_stack(self._centre(*np.divmod(np.arange(self.n_cells), self.cols)))
+
+    def _centre(self, row, col):
+        """(x, y) of the centre of the cell(s) at 0-based `row` (from the north) and `col`."""
+        return (self.x_min + (col + 0.5) * self.cell_size, self.y_max - (row + 0.5) * self.cell_size)
+
+    def cell_at(self, x, y):
+        """1-based cell containing (x, y), or None outside the arena."""
+        return self._cell(int(math.floor((self.y_max - y) / self.cell_size)),
+                          int(math.floor((x - self.x_min) / self.cell_size)))
+
+    def neighbour(self, cell, direction):
+        """The cell one step towards `direction` ('W', 'N', 'E', 'S'), or None off the grid."""
+        self._check_cell(cell)
+        row, col = divmod(cell - 1, self.cols)
+        dx, dy = DIRECTION_VECTORS[direction]
+        return self._cell(row - dy, col + dx)
+
+    def _cell(self, row, col):
+        """1-based number of the cell at 0-based `row` (from the north) and `col`; None off the grid."""
+        if 0 <= col < self.cols and 0 <= row < self.rows:
+            return row * self.cols + col + 1
+        return None
+
+    def has_wall(self, cell, direction):
+        self._check_cell(cell)
+        return bool(self.wall_table[cell - 1, DIRECTIONS.index(direction)])
+
+    def open_neighbours(self, cell):
+        """[(direction, cell)] reachable from `cell` in one move, in WNES order."""
+        return [(d, self.neighbour(cell, d)) for d in DIRECTIONS
+                if not self.has_wall(cell, d) and self.neighbour(cell, d) is not None]
+
+    def wall_string(self, cell):
+        """'1100'-style WNES string of a cell, as in the course's wall table."""
+        return wall_string(self.wall_table[cell - 1])
+
+    def require_starts(self):
+        """MazeError when the world lists no start positions."""
+        if not self.starts:
+            raise MazeError('%s: no start positions (<startPositions> is empty or missing)' % self.name)
+
+    def start(self, index):
+        """Start pose number `index` (0-based) of the file's start list."""
+        self.require_starts()
+        if not 0 <= index < len(self.starts):
+            raise MazeError('%s: start index %d out of range 0..%d' % (self.name, index, len(self.starts) - 1))
+        return self.starts[index]
+
+    def _check_cell(self, cell):
+        if not 1 <= cell <= self.n_cells:
+            raise MazeError('%s: no cell %s (cells are 1..%d)' % (self.name, cell, self.n_cells))
+
+    def _check_walls(self):
+        """MazeError naming the first wall that is not a box: width <= 0 or zero length."""
+        seg = self.wall_segments
+        width = np.array([w.width for w in self.walls], dtype=float)
+        thin = np.flatnonzero(~(width > 0))
+        point = np.flatnonzero((seg[:, 0] == seg[:, 2]) & (seg[:, 1] == seg[:, 3]))
+        if thin.size:
+            w = self.walls[thin[0]]
+            raise MazeError('%s: wall #%d (%g, %g)-(%g, %g) has width %g; it must be > 0'
+                            % ((self.name, thin[0] + 1) + tuple(w)))
+        if point.size:
+            w = self.walls[point[0]]
+            raise MazeError('%s: wall #%d (%g, %g)-(%g, %g) has zero length'
+                            % ((self.name, point[0] + 1) + tuple(w[:4])))
+
+    def _compute_wall_table(self):
+        # An edge of a cell has a wall when a wall segment passes through the edge's midpoint.
+        centers = self.cell_centers()
+        half = 0.5 * self.cell_size
+        table = np.zeros((self.n_cells, 4), dtype=bool)
+        seg = self.wall_segments
+        tol = 0.05 * self.cell_size + np.array([w.width for w in self.walls]) / 2.0
+        for d, name in enumerate(DIRECTIONS):
+            dx, dy = DIRECTION_VECTORS[name]
+            mid = centers + half * np.array([dx, dy])
+            dist = _point_segment_distance(mid, seg)
+            table[:, d] = (dist <= tol[np.newaxis, :]).any(axis=1)
+        return table
+
+
+def _point_segment_distance(points, segments):
+    """(n_points, n_segments) distances from points (n, 2) to segments (m, 4)."""
+    a = segments[np.newaxis, :, 0:2]
+    ab = segments[np.newaxis, :, 2:4] - a
+    ap = points[:, np.newaxis, :] - a
+    denom = np.maximum((ab * ab).sum(axis=2), 1e-12)
+    t = np.clip((ap * ab).sum(axis=2) / denom, 0.0, 1.0)
+    closest = a + t[..., np.newaxis] * ab
+    return np.linalg.norm(points[:, np.newaxis, :] - closest, axis=2)
+
+
+def _float_attr(element, name, label, default=None):
+    value = element.get(name)
+    if value is None:
+        if default is not None:
+            return default
+        raise MazeError('%s is missing attribute %r' % (label, name))
+    try:
+        number = float(value)
+    except ValueError:
+        raise MazeError('%s has %s=%r, which is not a number' % (label, name, value))
+    if not math.isfinite(number):
+        raise MazeError('%s has %s=%r, which is not finite' % (label, name, value))
+    return number
+
+
+def parse_fairis_xml(text, name='maze', cell_size=1.0):
+    """Build a World from the text of a FAIRIS maze XML file."""
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as err:
+        raise MazeError('%s: not valid XML (%s)' % (name, err))
+    if root.tag != 'world':
+        raise MazeError('%s: root element is <%s>, expected <world>' % (name, root.tag))
+    walls, landmarks, starts = [], [], []
+    for element in root:   # FAIRIS reads only the direct children and ignores unknown ones
+        if element.tag == 'wall':
+            label = '%s: <wall> #%d' % (name, len(walls) + 1)
+            walls.append(Wall(*(_float_attr(element, a, label) for a in ('x1', 'y1', 'x2', 'y2')),
+                              width=_float_attr(element, 'width', label, DEFAULT_WALL_WIDTH)))
+        elif element.tag == 'landmark':
+            label = '%s: <landmark> #%d' % (name, len(landmarks) + 1)
+            color = tuple(_float_attr(element, c, label) for c in ('red', 'green', 'blue'))
+            landmarks.append(Landmark(_float_attr(element, 'x', label), _float_attr(element, 'y', label),
+                                      _float_attr(element, 'height', label), color, LANDMARK_RADIUS))
+        elif element.tag == 'startPositions':
+            for pos in element.findall('pos'):
+                label = '%s: start <pos> #%d' % (name, len(starts) + 1)
+                starts.append(StartPose(*(_float_attr(pos, a, label) for a in ('x', 'y', 'theta'))))
+    return World(walls, landmarks, starts, cell_size=cell_size, name=name)
+
+
+def load_fairis_xml(path, cell_size=1.0):
+    """Load a FAIRIS maze XML file; MazeError with a one-line reason on bad input."""
+    return parse_fairis_xml(_read(path, 'maze', 'rb'), name=os.path.basename(path), cell_size=cell_size)
+
+
+def _read(path, what, mode='r'):
+    """The contents of the `what` file at `path`; MazeError with a one-line reason."""
+    try:
+        with open(path, mode) as f:
+            return f.read()
+    except OSError as err:
+        raise MazeError('cannot read %s file %s: %s' % (what, path, err.strerror or err))
+
+
+def package_worlds():
+    """Names of the worlds the package ships in data/worlds/."""
+    if not os.path.isdir(WORLDS_DIR):
+        return []
+    return sorted(f[:-5] for f in os.listdir(WORLDS_DIR) if f.endswith('.yaml'))
+
+
+def parse_world_yaml(text, name='world'):
+    """Build a World from the text of a package world file (YAML; data/worlds/README.md)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise MazeError('%s: not valid YAML (%s)' % (name, str(err).splitlines()[0]))
+    if not isinstance(doc, dict):
+        raise MazeError('%s: expected a mapping with walls, landmarks and starts' % name)
+    try:
+        cell_size = float(doc.get('cell_size', 1.0))
+        walls = [Wall(*(float(v) for v in w[:4]),
+                      width=float(w[4]) if len(w) > 4 else DEFAULT_WALL_WIDTH)
+                 for w in doc.get('walls') or []]
+        landmarks = [Landmark(float(l[0]), float(l[1]), float(l[2]), tuple(float(c) for c in l[3]),
+                              LANDMARK_RADIUS) for l in doc.get('landmarks') or []]
+        starts = doc.get('starts') or []
+        if isinstance(starts, dict):
+            # {each_cell: theta}: one start at every cell centre, in cell order, all facing theta;
+            # the centres are the world's own, so it gets its starts once it is built.
+            world = World(walls, landmarks, cell_size=cell_size, name=name)
+            theta = float(starts['each_cell'])
+            world.starts = tuple(StartPose(float(x), float(y), theta) for x, y in world.cell_centers())
+            return world
+        starts = [StartPose(*(float(v) for v in p[:3])) for p in starts]
+    except (TypeError, ValueError, IndexError, KeyError) as err:
+        raise MazeError('%s: malformed world file (%s: %s)' % (name, type(err).__name__, err))
+    return World(walls, landmarks, starts, cell_size=cell_size, name=name)
+
+
+def default_world(task):
+    """The package world task `task` (1 or 2) runs in when none is given; task1 for no task."""
+    return 'task2' if str(task) == '2' else 'task1'
+
+
+def is_world_path(name_or_path):
+    """True when `name_or_path` is written as a world file's path, not a package world's name: it
+    ends in .xml, .yaml or .yml or has a directory part. (A bare name that is an existing file is a
+    path too; only the caller knows which directory to look in.)"""
+    return name_or_path.endswith(('.xml', '.yaml', '.yml')) or os.sep in name_or_path
+
+
+def load_world(name_or_path):
+    """A package world by name ('task1', 'task2') or a world file by path (FAIRIS .xml or .yaml)."""
+    if is_world_path(name_or_path) or os.path.isfile(name_or_path):
+        if name_or_path.endswith('.xml'):
+            return load_fairis_xml(name_or_path)
+        path = name_or_path
+    else:
+        path = os.path.join(WORLDS_DIR, name_or_path + '.yaml')
+        if not os.path.isfile(path):
+            raise MazeError('unknown world %r (package worlds: %s; or give a FAIRIS .xml path)'
+                            % (name_or_path, ', '.join(package_worlds()) or 'none'))
+    name = os.path.basename(path)
+    return parse_world_yaml(_read(path, 'world'), name=name[:-5] if path.startswith(WORLDS_DIR) else name)
+
+
+def resolve_start(world, spec, rng):
+    """The start pose named by `spec`: 'random' (one of the file's starts, drawn with numpy
+    Generator `rng`), 'index:N' (0-based into the start list) or 'cell:N' (the listed start in
+    cell N, else that cell's centre facing north)."""
+    spec = str(spec).strip()
+    kind, _, number = spec.partition(':')
+    if kind == 'random' and not number:
+        world.require_starts()
+        pose = world.starts[int(rng.integers(len(world.starts)))]
+    elif kind in ('index', 'cell') and number.strip().lstrip('-').isdigit():
+        n = int(number)
+        if kind == 'index':
+            pose = world.start(n)
+        else:
+            center = world.cell_center(n)
+            listed = [p for p in world.starts if world.cell_at(p.x, p.y) == n]
+            pose = listed[0] if listed else StartPose(center[0], center[1], math.pi / 2)
+    else:
+        raise MazeError('start must be random, cell:N or index:N, not %r' % spec)
+    return check_start(world, pose)
+
+
+def check_start(world, pose):
+    """`pose` when the robot can start there: inside the arena, its footprint (lab4.maze.collision)
+    clear of every wall and landmark; else MazeError naming the start and what it overlaps."""
+    if world.cell_at(pose.x, pose.y) is None:
+        raise MazeError('%s: start (%g, %g) is outside the arena' % (world.name, pose.x, pose.y))
+    walls, landmarks = footprint_overlaps(world, pose.x, pose.y)
+    if walls or landmarks:
+        what = (['wall #%d (%g, %g)-(%g, %g)' % ((i + 1,) + tuple(world.walls[i][:4])) for i in walls]
+                + ['landmark #%d at (%g, %g)' % (i + 1, world.landmarks[i].x, world.landmarks[i].y)
+                   for i in landmarks])
+        raise MazeError('%s: start (%g, %g) overlaps %s (the robot is a disc of radius %g m)'
+                        % (world.name, pose.x, pose.y, ', '.join(what), ROBOT_RADIUS))
+    return pose

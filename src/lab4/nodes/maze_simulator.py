@@ -1,0 +1,234 @@
+"""ROS node: the kinematic FAIRIS maze simulator (lab4.maze.simulation) on topics, /clock and a step service.
+
+Two ways to advance time:
+- free-running: the node steps on its own at `~rate` x real time (0 = as fast as it can) and takes
+  wheel commands from topics; for watching in rviz or driving with a Twist.
+- lockstep: the first call of `~step` (lab4/Step, what RosRobot.step() calls, like Webots'
+  robot.step()) hands the clock to the caller for good. From then on the simulation advances only
+  inside step calls, by the requested number of 32 ms steps with the velocities in the request, and
+  the reply carries the sensors after the last step, so a controller never misses a step however
+  fast it runs. With `~wait_for_controller` the node does not free-run before that first call.
+Every step, in both modes, publishes all sensors and /clock; rviz markers go out at most
+`~display_rate` times per wall second.
+"""
+import copy
+import sys
+import threading
+import time
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Point, PointStamped, TransformStamped, Twist, Vector3
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState, LaserScan
+from std_msgs.msg import Float64, Header, UInt32
+
+from lab4.maze.drive import wheel_velocities
+from lab4.maze.simulation import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_SECONDS,
+                                  MazeSimulation)
+from lab4.maze.world import MazeError, default_world, load_world, resolve_start
+from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
+from lab4.nodes.geometry import yaw_quaternion
+from lab4.nodes.maze_markers import MazeMarkers
+from lab4.nodes.params import typed_param, user_world
+from lab4.srv import Step, StepResponse
+
+WHEEL_JOINTS = ['front_left_wheel', 'front_right_wheel', 'rear_left_wheel', 'rear_right_wheel']
+
+
+def recognition_msgs(objects):
+    # Webots' size is (width, height); the message holds diameter, diameter, height.
+    return [RecognizedObject(position=Point(*o.position), size=Vector3(o.size[0], o.size[0], o.size[1]),
+                             position_on_image=list(o.position_on_image),
+                             size_on_image=list(o.size_on_image), colors=list(o.colors),
+                             model='landmark') for o in objects]
+
+
+class MazeSimNode(object):
+
+    def __init__(self):
+        task = str(rospy.get_param('~task', 'none'))
+        if task not in ('none', '1', '2'):
+            raise MazeError('task must be none, 1 or 2, not %r' % task)
+        if str(rospy.get_param('~rviz', 'auto')) not in ('auto', 'true', 'false', 'True', 'False'):
+            raise MazeError('rviz must be auto, true or false, not %r' % rospy.get_param('~rviz'))
+        self.world = load_world(user_world(rospy.get_param('~world', '') or default_world(task)))
+        seed = typed_param('seed', 0)
+        if seed < 0:
+            raise MazeError('seed must be >= 0, not %d' % seed)
+        pose = resolve_start(self.world, rospy.get_param('~start', 'random'), np.random.default_rng(seed))
+        max_time = typed_param('max_time', 0.0)
+        self.sim = MazeSimulation(self.world, pose, seed=seed, noise=rospy.get_param('~noise', 'default'),
+                                  max_time=max_time if max_time > 0 else None)
+        self.rate = typed_param('rate', 1.0)
+        if self.rate < 0:
+            raise MazeError('rate must be >= 0 (0 = as fast as possible), not %g' % self.rate)
+        self.wait_for_controller = typed_param('wait_for_controller', False)
+        self.frame = rospy.get_param('~frame_id', 'world')
+        self.robot_frame = rospy.get_param('~robot_frame', 'base_link')
+        self.display_period = 1.0 / max(typed_param('display_rate', 10.0), 1e-3)
+        self.lock = threading.Lock()
+        self.lockstep = False
+        self.collisions_logged = 0
+        self._anchor = None
+        self._last_display = -np.inf
+        self._state = (None, None)      # ((step, ended), SensorState of that step)
+
+        self.pub_scan = rospy.Publisher('scan', LaserScan, queue_size=10)
+        self.pub_encoders = rospy.Publisher('wheel_encoders', JointState, queue_size=10)
+        self.pub_compass = rospy.Publisher('compass', Float64, queue_size=10)
+        self.pub_gps = rospy.Publisher('gps', PointStamped, queue_size=10)
+        self.pub_recognitions = rospy.Publisher('recognitions', Recognitions, queue_size=10)
+        self.pub_collisions = rospy.Publisher('collisions', UInt32, queue_size=10, latch=True)
+        self.pub_state = rospy.Publisher('sensor_state', SensorState, queue_size=10)
+        self.pub_clock = rospy.Publisher('/clock', Clock, queue_size=10)
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.markers = MazeMarkers(self.world, self.frame)
+        rospy.Subscriber('left_motors_velocity', Float64, self._on_left)
+        rospy.Subscriber('right_motors_velocity', Float64, self._on_right)
+        rospy.Subscriber('cmd_vel', Twist, self._on_twist)
+        rospy.Subscriber('cell_probabilities', CellProbabilities, self.markers.set_cell_probabilities)
+        self.service = rospy.Service('~step', Step, self._on_step)
+        rospy.loginfo('maze simulator: world %s (%d x %d cells), start (%.2f, %.2f, %.0f deg) in cell %s, '
+                      'seed %d, rate %s', self.world.name, self.world.rows, self.world.cols, pose.x, pose.y,
+                      np.degrees(pose.theta), self.world.cell_at(pose.x, pose.y), seed,
+                      self.rate or 'as fast as possible')
+
+    # --- commands -----------------------------------------------------------------------------
+    def _set(self, left=None, right=None):
+        clamped = self.sim.set_wheel_velocities(left, right)
+        if clamped:
+            rospy.logwarn_throttle(5.0, '%s motor velocity clamped to +-26 rad/s' % ' and '.join(clamped))
+
+    def _on_left(self, msg):
+        with self.lock:
+            self._set(left=msg.data)
+
+    def _on_right(self, msg):
+        with self.lock:
+            self._set(right=msg.data)
+
+    def _on_twist(self, msg):
+        with self.lock:
+            self._set(*wheel_velocities(msg.linear.x, msg.angular.z))
+
+    def _on_step(self, req):
+        with self.lock:
+            if not self.lockstep:
+                self.lockstep = True
+                self._anchor = None
+                rospy.loginfo('maze simulator: a controller called step; lockstep from now on')
+            self._set(req.left, req.right)
+            for _ in range(req.steps):
+                if not self._advance():
+                    break
+            # Publishing wrote the topic's seq into the shared message's header; the reply has its own.
+            state = copy.copy(self.state_msg())
+            state.header = self.header(self.robot_frame)
+            return StepResponse(state)
+
+    # --- stepping -----------------------------------------------------------------------------
+    def _advance(self):
+        """One step, its publications and pacing; False once the simulation has ended."""
+        if not self.sim.step():
+            return False
+        self.publish_step()
+        self._pace()
+        return True
+
+    def _pace(self):
+        if self.rate <= 0:
+            return
+        now = time.time()
+        if self._anchor is None or now - (self._anchor + self.sim.time / self.rate) > 0.5:
+            self._anchor = now - self.sim.time / self.rate   # (re)start after a pause, no catch-up burst
+        ahead = self._anchor + self.sim.time / self.rate - now
+        if ahead > 0:
+            time.sleep(ahead)
+
+    def run(self):
+        self.markers.publish_static()
+        self.pub_collisions.publish(UInt32(0))
+        self.publish_step()
+        while not rospy.is_shutdown():
+            with self.lock:    # checked under the lock: a step call may have just taken over
+                free = not (self.lockstep or self.wait_for_controller or self.sim.ended)
+                if free:
+                    self._advance()
+            if not free:
+                time.sleep(0.05)
+                self._display()
+        return 0
+
+    # --- publishing ---------------------------------------------------------------------------
+    def header(self, frame):
+        return Header(stamp=rospy.Time.from_sec(self.sim.time), frame_id=frame)
+
+    def state_msg(self):
+        """The SensorState of the current step, built once per step for the topic and the step reply."""
+        sim = self.sim
+        key = (sim.steps, sim.ended)      # a step that fails only sets ended
+        if self._state[0] != key:
+            self._state = (key, SensorState(
+                header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar().tolist(),
+                compass=sim.compass(), encoders=list(sim.encoders), gps=Point(*sim.gps()),
+                recognitions=recognition_msgs(sim.recognitions()), collisions=sim.collisions, ended=sim.ended))
+        return self._state[1]
+
+    def publish_step(self):
+        sim = self.sim
+        stamp = rospy.Time.from_sec(sim.time)
+        self.pub_clock.publish(Clock(clock=stamp))
+        # Heavy messages are only built for subscribers. LaserScan runs counter-clockwise from
+        # angle_min: ranges[j] is FAIRIS ray 799 - j.
+        if self.pub_state.get_num_connections():
+            self.pub_state.publish(self.state_msg())
+        if self.pub_scan.get_num_connections():
+            self.pub_scan.publish(LaserScan(
+                header=self.header(self.robot_frame), angle_min=float(LIDAR_ANGLES[-1]),
+                angle_max=float(LIDAR_ANGLES[0]), angle_increment=float(LIDAR_ANGLES[0] - LIDAR_ANGLES[1]),
+                time_increment=0.0, scan_time=STEP_SECONDS, range_min=LIDAR_MIN_RANGE,
+                range_max=LIDAR_MAX_RANGE, ranges=sim.lidar()[::-1].tolist()))
+        self.pub_encoders.publish(JointState(header=self.header(self.robot_frame), name=WHEEL_JOINTS,
+                                             position=list(sim.encoders),
+                                             velocity=[sim.left, sim.right, sim.left, sim.right]))
+        self.pub_compass.publish(Float64(sim.compass()))
+        self.pub_gps.publish(PointStamped(header=self.header(self.frame), point=Point(*sim.gps())))
+        if self.pub_recognitions.get_num_connections():
+            self.pub_recognitions.publish(Recognitions(header=self.header(self.robot_frame),
+                                                       objects=recognition_msgs(sim.recognitions())))
+        if sim.collisions != self.collisions_logged:
+            rospy.logwarn('collision %d at (%.2f, %.2f), t = %.2f s', sim.collisions, sim.x, sim.y, sim.time)
+            self.collisions_logged = sim.collisions
+            self.pub_collisions.publish(UInt32(sim.collisions))
+        self.pub_tf(stamp)
+        self.markers.add_trail_point(sim.gps())
+        self._display()
+
+    def pub_tf(self, stamp):
+        t = TransformStamped()
+        t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, self.frame, self.robot_frame
+        t.transform.translation.x, t.transform.translation.y = self.sim.x, self.sim.y
+        t.transform.rotation = yaw_quaternion(self.sim.theta)
+        self.tf.sendTransform(t)
+
+    def _display(self):
+        now = time.time()
+        if now - self._last_display >= self.display_period:
+            self._last_display = now
+            self.markers.publish_dynamic(self.sim.pose, rospy.Time.from_sec(self.sim.time))
+
+
+def main():
+    try:
+        rospy.init_node('maze_sim')
+    except (OSError, rospy.ROSException) as err:
+        print('error: cannot reach the ROS master (%s); start roscore or use roslaunch' % err, file=sys.stderr)
+        sys.exit(2)
+    try:
+        node = MazeSimNode()
+    except (MazeError, ValueError) as err:      # ValueError: a parameter of the wrong kind
+        print('error: %s' % err, file=sys.stderr)
+        sys.exit(2)
+    sys.exit(node.run())

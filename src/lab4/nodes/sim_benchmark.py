@@ -1,0 +1,91 @@
+"""`rosrun lab4 sim_benchmark`: simulated seconds per wall second, in-process and as a ROS node.
+
+The node figures come from a maze.launch (rate:=0, no rviz) that the benchmark starts on a free
+port of its own and stops again: free-running (the simulator alone, read off /clock) and in
+lockstep with the wander controller driving it through RosRobot.
+"""
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+from lab4.common.command_line import Parser, positive_float
+from lab4.maze.benchmark import format_rows, in_process, measure, wander
+from lab4.maze.simulation import STEP_SECONDS
+from lab4.maze.world import MazeError, load_world
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(('localhost', 0))
+        return s.getsockname()[1]
+
+
+def node_rows(world, sim_seconds, free_seconds):
+    import rosgraph
+    import rospy
+    from rosgraph_msgs.msg import Clock
+
+    from lab4.nodes.robot import RosRobot
+
+    os.environ['ROS_MASTER_URI'] = 'http://localhost:%d' % free_port()
+    launch = subprocess.Popen(['roslaunch', 'lab4', 'maze.launch', 'world:=%s' % world, 'start:=index:0',
+                               'rate:=0', 'rviz:=false'], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.time() + 30
+        while not rosgraph.is_master_online():     # init_node would warn while it retries
+            if time.time() > deadline:
+                sys.exit('error: the benchmark\'s maze.launch started no ROS master within 30 s')
+            time.sleep(0.2)
+        rospy.init_node('sim_benchmark', disable_signals=True)
+        clocks = []
+        lock = threading.Lock()
+
+        def on_clock(msg):
+            with lock:
+                clocks.append((time.perf_counter(), msg.clock.to_sec()))
+        sub = rospy.Subscriber('/clock', Clock, on_clock, queue_size=100)
+        while not clocks:
+            time.sleep(0.05)
+        time.sleep(free_seconds)
+        sub.unregister()
+        with lock:
+            (w0, s0), (w1, s1) = clocks[0], clocks[-1]
+        rows = [('node, free-running (rate:=0)', s1 - s0, w1 - w0, 'read off /clock')]
+        robot = RosRobot()
+        t0 = robot.get_time()
+        ((steps, collisions), wall) = measure(lambda: wander(robot, t0 + sim_seconds))
+        rows.append(('node + wander controller (lockstep)', robot.get_time() - t0, wall,
+                     '%d collisions' % collisions))
+        return rows
+    finally:
+        os.killpg(launch.pid, signal.SIGINT)
+        launch.wait()
+
+
+def main(argv=None):
+    parser = Parser(prog='sim_benchmark', description=__doc__.splitlines()[0])
+    parser.add_argument('--world', default='task1', help='package world name or FAIRIS .xml (default task1)')
+    parser.add_argument('--seconds', type=positive_float, default=300.0, help='simulated seconds per run (default 300)')
+    parser.add_argument('--node-seconds', type=positive_float, default=60.0,
+                        help='simulated seconds of the node + controller run (default 60)')
+    parser.add_argument('--no-node', action='store_true', help='only the in-process figures (no ROS)')
+    args = parser.parse_args(argv)
+    for flag, seconds in (('--seconds', args.seconds), ('--node-seconds', args.node_seconds)):
+        if seconds < STEP_SECONDS:
+            parser.error('argument %s: must be at least one %g s step, not %g' % (flag, STEP_SECONDS, seconds))
+    try:
+        world = load_world(args.world)
+        print('maze simulator benchmark: world %s' % args.world, flush=True)
+        rows = in_process(world, args.seconds)      # from start index:0, checked as maze.launch does
+    except MazeError as err:
+        parser.error(str(err))
+    for line in format_rows(rows):
+        print(line, flush=True)
+    if not args.no_node:
+        for line in format_rows(node_rows(args.world, args.node_seconds, free_seconds=5.0))[1:]:
+            print(line, flush=True)

@@ -1,0 +1,162 @@
+"""Run a maze task from many starts in one process on the in-process simulator (no roslaunch).
+
+    rosrun lab4 task_batch --task 1 --world NAME|PATH [--starts all|N,M,..] [--noise default|noisy]
+                           [--seed S] [--csv OUT]
+
+Starts are numbered 1.. in the world's start list (the course mazes list one per cell, in cell
+order, so start N is in cell N). Run k uses seed S + N, so a run repeats exactly on its own. Prints
+one table row per run and a totals line on stdout, writes the same rows as CSV to OUT, and shows
+progress on stderr. Each task registers its columns, its run and its totals in TASKS. Every start
+is checked as maze.launch checks its start (lab4.maze.world.check_start) before the first run.
+Ctrl-C ends the batch with one line and exit status 130; OUT keeps the finished runs.
+"""
+import sys
+import time
+from collections import namedtuple
+
+import numpy as np
+
+from lab4.common.command_line import Parser, non_negative_int
+from lab4.common.live_csv import LiveCsv
+from lab4.maze.sim_robot import SimRobot
+from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
+from lab4.maze.world import MazeError, check_start, default_world, load_world
+from lab4.tasks.task1 import Task1Controller
+from lab4.tasks.task2 import (BATCH_COLUMNS as TASK2_COLUMNS, batch_run as run_task2,
+                              batch_totals as task2_totals)
+
+MAX_SIM_TIME = 900.0    # s: a run that is not done by then has gone wrong
+
+BatchTask = namedtuple('BatchTask', [
+    'columns',          # CSV / table header
+    'run',              # run(robot, world) -> row dict (without start_cell)
+    'totals',           # totals(rows) -> the totals line
+])
+TASKS = {}
+
+
+def register(name, task):
+    TASKS[str(name)] = task
+
+
+def _run_task1(robot, world):
+    result = Task1Controller(robot, world).run()
+    return {'cells_covered': result.covered_cells, 'cells_total': result.cells_total,
+            'entries': len(result.entries), 'correct_entries': result.correct_entries,
+            'collisions': result.collisions, 'revisits': result.revisits,
+            'sim_time_s': round(result.sim_time, 3)}
+
+
+def _task1_totals(rows):
+    full = sum(1 for r in rows if r['cells_covered'] == r['cells_total'])
+    entries, correct = sum(r['entries'] for r in rows), sum(r['correct_entries'] for r in rows)
+    times = [r['sim_time_s'] for r in rows]
+    return ('totals: %d runs, full coverage on %d, collisions %d (runs with any: %d), correct estimates '
+            '%d/%d (%.1f%%), revisits %d, sim time median %.2f s (min %.2f, max %.2f)' % (
+                len(rows), full, sum(r['collisions'] for r in rows),
+                sum(1 for r in rows if r['collisions']), correct, entries,
+                100.0 * correct / max(entries, 1), sum(r['revisits'] for r in rows),
+                float(np.median(times)), min(times), max(times)))
+
+
+register('1', BatchTask(('start_cell', 'cells_covered', 'cells_total', 'entries',
+                         'correct_entries', 'collisions', 'revisits', 'sim_time_s'),
+                        _run_task1, _task1_totals))
+register('2', BatchTask(TASK2_COLUMNS, run_task2, task2_totals))
+
+
+def parse_starts(text, n_starts):
+    """1-based start numbers from 'all' or 'N,M,..' (a world with starts: n_starts > 0)."""
+    if text.strip() == 'all':
+        return list(range(1, n_starts + 1))
+    try:
+        starts = [int(s) for s in text.split(',') if s.strip()]
+    except ValueError:
+        raise MazeError('--starts must be all or comma-separated numbers, not %r' % text)
+    bad = [s for s in starts if not 1 <= s <= n_starts]
+    if not starts or bad:
+        raise MazeError('--starts %s: the world has starts 1..%d' % (text, n_starts))
+    return starts
+
+
+def format_table(columns, rows):
+    """Rows as an aligned text table under the column names."""
+    text = [[str(r[c]) for c in columns] for r in rows]
+    widths = [max([len(c)] + [len(t[i]) for t in text]) for i, c in enumerate(columns)]
+    lines = ['  '.join(c.rjust(w) for c, w in zip(columns, widths))]
+    lines += ['  '.join(v.rjust(w) for v, w in zip(t, widths)) for t in text]
+    return lines
+
+
+def start_poses(world, numbers):
+    """[(number, pose)] of the 1-based start numbers, each checked as maze.launch checks its start."""
+    return [(n, check_start(world, world.start(n - 1))) for n in numbers]
+
+
+def run_batch(task, world, starts, noise, seed, progress=None, on_row=None):
+    """Row dicts of one run per (start number, pose) of `starts`; on_row(row) as each run ends."""
+    rows = []
+    for k, (number, pose) in enumerate(starts, 1):
+        robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise,
+                                        max_time=MAX_SIM_TIME))
+        began = time.time()
+        row = {'start_cell': world.cell_at(pose.x, pose.y)}
+        row.update(task.run(robot, world))
+        rows.append(row)
+        if on_row:
+            on_row(row)
+        if progress:
+            progress('[%d/%d] start %d (cell %s): %s, %.1f s wall'
+                     % (k, len(starts), number, row['start_cell'],
+                        ' '.join('%s=%s' % (c, row[c]) for c in task.columns[1:]), time.time() - began))
+    return rows
+
+
+def main(argv=None):
+    parser = Parser(prog='task_batch', description=__doc__.split('\n')[0])
+    parser.add_argument('--task', required=True, help='task number: %s' % ', '.join(sorted(TASKS)))
+    parser.add_argument('--world', help='package world name or FAIRIS .xml path (default: the task\'s)')
+    parser.add_argument('--starts', default='all', help='all (default) or N,M,.. (1-based start numbers)')
+    parser.add_argument('--noise', default='default', help='sensor noise profile: %s'
+                        % ', '.join(sorted(NOISE_PROFILES)))
+    parser.add_argument('--seed', type=non_negative_int, default=0, help='base seed (run N uses seed + N)')
+    parser.add_argument('--csv', help='write the table as CSV here too')
+    args = parser.parse_args(argv)
+    if args.task not in TASKS:
+        parser.error('unknown task %r (tasks: %s)' % (args.task, ', '.join(sorted(TASKS))))
+    try:
+        noise_parameters(args.noise)
+    except ValueError as err:
+        parser.error(str(err))
+    task = TASKS[args.task]
+    try:
+        world = load_world(args.world or default_world(args.task))
+        world.require_starts()
+        starts = start_poses(world, parse_starts(args.starts, len(world.starts)))
+        # Written as the runs end, so an interrupted batch leaves every finished run's row.
+        out = LiveCsv(args.csv, task.columns, what='batch CSV') if args.csv else None
+    except (MazeError, OSError) as err:
+        parser.error(str(err))
+    finished = []
+
+    def on_row(row):
+        finished.append(row)
+        if out:
+            out.write_row([row[c] for c in task.columns])
+    try:
+        rows = run_batch(task, world, starts, args.noise, args.seed,
+                         progress=lambda text: print(text, file=sys.stderr, flush=True), on_row=on_row)
+    except ValueError as err:      # a world the task cannot run in (e.g. no landmarks for Task 1)
+        parser.error(str(err))
+    except KeyboardInterrupt:
+        print('interrupted after %d of %d runs%s' % (len(finished), len(starts),
+                                                    '; %s has the finished runs' % args.csv if out else ''),
+              file=sys.stderr)
+        return 130
+    finally:
+        if out:
+            out.close()
+    for line in format_table(task.columns, rows):
+        print(line)
+    print(task.totals(rows))
+    return 0

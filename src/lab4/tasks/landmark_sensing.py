@@ -1,0 +1,120 @@
+"""Distances from the robot centre to the landmark cylinders' centres, gathered during a spin.
+
+Camera (the default): a recognised object's position is the cylinder's axis relative to the lens
+(x forward = horizontal depth to the axis, y left), and the lens sits LENS_OFFSET ahead of the robot
+centre on its forward axis, so the centre-to-centre distance is hypot(x + LENS_OFFSET, y). That is
+exact whatever the bearing, carries the colour that names the landmark, and is not touched by lidar
+noise. Lidar (optional): the ray from the robot centre towards the cylinder's centre meets its
+surface one radius short, so the distance is that ray's range + radius; the ray is the one at the
+bearing the camera reports (the lidar alone cannot tell the cylinders apart).
+
+While the robot spins, each landmark keeps the sighting nearest the image centre, the one a Webots
+camera measures best.
+"""
+import math
+
+import numpy as np
+
+from lab4.maze.camera import FIELD_OF_VIEW, IMAGE_WIDTH, LENS_OFFSET
+from lab4.maze.robot_api import lidar_median_range
+from lab4.tasks.navigation import angle_diff
+
+SOURCES = ('camera', 'lidar')
+COLOUR_TOLERANCE = 0.3      # max distance in RGB between a recognised colour and a landmark's
+
+
+def match_landmark(colors, landmarks, tolerance=COLOUR_TOLERANCE):
+    """Index of the landmark whose colour is nearest `colors` (r, g, b), or None beyond tolerance."""
+    if not landmarks:
+        return None
+    gaps = [math.sqrt(sum((a - b) ** 2 for a, b in zip(colors, l.color))) for l in landmarks]
+    best = int(np.argmin(gaps))
+    return best if gaps[best] <= tolerance else None
+
+
+def camera_range_bearing(obj, lens_offset=LENS_OFFSET):
+    """(distance m, bearing rad CCW from forward) of a recognised cylinder's axis from the robot
+    centre."""
+    forward, left = obj.position[0] + lens_offset, obj.position[1]
+    return math.hypot(forward, left), math.atan2(left, forward)
+
+
+def lidar_distance(ranges, bearing, radius, half_width_deg=1.0):
+    """Range + radius along the rays within half_width_deg of `bearing` (median; inf if none hit)."""
+    return lidar_median_range(ranges, bearing, math.radians(half_width_deg)) + radius
+
+
+def rotation_to_see(position, heading, landmarks, skip=(), sign=1.0, fov=FIELD_OF_VIEW):
+    """Degrees the robot at `position` (x, y), facing `heading` (deg), must turn in direction
+    `sign` (+1 CCW, -1 CW) until every landmark not in `skip` has come into the camera's view.
+    Only for choosing which way to spin: the spin itself stops on what the camera reports."""
+    need = 0.0
+    for index, mark in enumerate(landmarks):
+        if index in skip:
+            continue
+        dx, dy = mark.x - position[0], mark.y - position[1]
+        dist = max(math.hypot(dx, dy), mark.radius * 1.001)
+        rel = sign * angle_diff(math.degrees(math.atan2(dy, dx)), heading)
+        half = math.degrees(0.5 * fov + math.asin(mark.radius / dist))
+        need = max(need, 0.0 if abs(rel) < half else (rel - half) % 360.0)
+    return need
+
+
+class LandmarkScan(object):
+    """Landmark distances from the recognitions (and lidar scans) of one spin in a cell."""
+
+    def __init__(self, landmarks, source='camera', image_width=IMAGE_WIDTH):
+        if source not in SOURCES:
+            raise ValueError('unknown distance source %r (expected one of %s)' % (source, ', '.join(SOURCES)))
+        self.landmarks, self.source, self.image_width = list(landmarks), source, image_width
+        self._best = {}         # landmark index -> (pixels off the image centre, distance)
+        self.unmatched = 0      # recognitions whose colour fits no landmark
+
+    def add(self, objects, ranges=None):
+        """Take one step's recognitions (and, for the lidar source, that step's range image)."""
+        for obj in objects:
+            index = match_landmark(obj.colors, self.landmarks)
+            if index is None:
+                self.unmatched += 1
+                continue
+            off = abs(obj.position_on_image[0] - 0.5 * self.image_width)
+            if index in self._best and self._best[index][0] <= off:
+                continue
+            distance, bearing = camera_range_bearing(obj)
+            if self.source == 'lidar':
+                distance = lidar_distance(ranges, bearing, self.landmarks[index].radius)
+                if not math.isfinite(distance):
+                    continue
+            self._best[index] = (off, distance)
+
+    @property
+    def seen(self):
+        return sorted(self._best)
+
+    @property
+    def complete(self):
+        return len(self._best) == len(self.landmarks)
+
+    def distances(self):
+        """(n_landmarks,) measured distance per landmark, NaN for the ones not seen."""
+        out = np.full(len(self.landmarks), np.nan)
+        for index, (_, distance) in self._best.items():
+            out[index] = distance
+        return out
+
+
+def spin_scan(robot, navigator, landmarks, source='camera', spin_sign=lambda seen: 1.0):
+    """Landmark distances (LandmarkScan.distances) from what `robot` (a FairisRobot) sees where it
+    stands and, unless that is every landmark, during one full turn in place by `navigator` (a
+    CellNavigator) that stops as soon as it is; spin_sign(seen landmark indices) gives the turn's
+    direction (+1 CCW, -1 CW). No turn without landmarks."""
+    scan = LandmarkScan(landmarks, source)
+    lidar = source == 'lidar'
+
+    def look(_nav=None):
+        scan.add(robot.get_recognition_objects(), robot.get_lidar_range_image() if lidar else None)
+        return scan.complete
+
+    if not look():
+        navigator.rotate(spin_sign(scan.seen) * 360.0, on_step=look)
+    return scan.distances()

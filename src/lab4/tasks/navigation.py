@@ -1,0 +1,223 @@
+"""Cell-to-cell motion of a FairisRobot from its wheel encoders and compass (never the GPS).
+
+The heading is the encoder odometry anchored to the compass (`HeadingTracker`): the encoders give
+smooth sub-degree relative rotation, the compass (whole degrees, maybe noisy) removes their drift.
+Turns and drives run at full wheel speed and brake on a deceleration ramp, the last step sized so
+the motion ends on its target. A drive holds its compass heading and, with `lidar=True` (Task 2's
+navigator) and a wall ahead, ends where the forward lidar says the cell centre is: that resets
+encoder slip every move, so position errors cannot build up along a run. With `lidar=False`
+(Task 1: encoders and compass only) a drive ends on the encoder distance.
+
+API used by both maze controllers:
+    nav = CellNavigator(robot, cell_size, lidar=True)
+    nav.turn_to('N')                      # or a compass heading in degrees
+    nav.rotate(360, on_step=f)            # relative, f(nav) -> True stops early
+    nav.move('E', cells=1, on_cell=g)     # turn, drive; g(k) at each centre passed, the last one stopped
+"""
+import math
+from collections import namedtuple
+
+import numpy as np
+
+from lab4.maze.drive import wheel_velocities
+from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS, lidar_median_range
+from lab4.maze.world import DEFAULT_WALL_WIDTH
+
+# Compass heading (degrees, 0 east, counter-clockwise) of each grid direction.
+HEADINGS = {'E': 0.0, 'N': 90.0, 'W': 180.0, 'S': 270.0}
+
+
+class SimulationEnded(Exception):
+    """robot.step() returned -1: the simulation is over, the controller must stop."""
+
+
+class BlockedMove(Exception):
+    """The forward lidar sees something closer than the drive's end plus clearance: not started."""
+
+
+MotionParams = namedtuple('MotionParams', (
+    'max_wheel',        # rad/s, wheel speed cap (FAIRIS clamps at 26)
+    'linear_decel',     # m/s^2 of the braking ramp at the end of a drive
+    'angular_decel',    # rad/s^2 of the braking ramp at the end of a turn
+    'heading_gain',     # 1/s, turn rate per radian of heading error while driving
+    'turn_tolerance',   # deg, a turn is done within this
+    'compass_gain',     # 0..1, weight of each compass reading against the encoder odometry
+    'snap_window',      # m, the forward lidar may set the remaining distance within this of the end
+    'snap_tolerance',   # m, ... when it agrees with the encoders this well
+    'front_half_width', # deg, rays either side of the travel direction for the forward range
+    'clearance',        # m, free range a drive needs beyond its end (robot radius 0.12 + margin)
+))
+DEFAULT_MOTION = MotionParams(max_wheel=MAX_MOTOR_VELOCITY, linear_decel=4.0, angular_decel=60.0,
+                              heading_gain=8.0, turn_tolerance=0.25, compass_gain=0.25,
+                              snap_window=0.6, snap_tolerance=0.2, front_half_width=2.0,
+                              clearance=0.25)
+
+
+def angle_diff(a, b):
+    """a - b in degrees, wrapped to [-180, 180)."""
+    return (a - b + 180.0) % 360.0 - 180.0
+
+
+def direction_heading(direction):
+    """Compass heading of 'N'/'E'/'S'/'W', or a heading in degrees passed through."""
+    if isinstance(direction, str):
+        try:
+            return HEADINGS[direction]
+        except KeyError:
+            raise ValueError('unknown direction %r (expected one of N, E, S, W)' % direction)
+    return float(direction) % 360.0
+
+
+def nearest_direction(heading):
+    """'N'/'E'/'S'/'W' closest to a compass heading."""
+    return min(HEADINGS, key=lambda d: abs(angle_diff(heading, HEADINGS[d])))
+
+
+class HeadingTracker(object):
+    """Heading and distance travelled from the encoders, the heading anchored to the compass.
+
+    Each step the heading moves by the encoders' rotation and then a `gain` share of the way to the
+    compass reading. Compass rounding averages out while turning; a compass reading error of sigma
+    leaves about sigma * sqrt(gain / (2 - gain)) in the estimate.
+    """
+
+    def __init__(self, robot, gain=DEFAULT_MOTION.compass_gain):
+        self.robot, self.gain = robot, gain
+        self._last = robot.get_encoder_readings()
+        self.heading = float(robot.get_compass_reading())
+        self.distance = 0.0     # m, forward travel of the robot centre since construction
+
+    def update(self):
+        enc = self.robot.get_encoder_readings()
+        left = 0.5 * ((enc[0] - self._last[0]) + (enc[2] - self._last[2])) * WHEEL_RADIUS
+        right = 0.5 * ((enc[1] - self._last[1]) + (enc[3] - self._last[3])) * WHEEL_RADIUS
+        self._last = enc
+        self.distance += 0.5 * (left + right)
+        predicted = self.heading + math.degrees((right - left) / AXLE_LENGTH)
+        error = angle_diff(float(self.robot.get_compass_reading()), predicted)
+        self.heading = (predicted + self.gain * error) % 360.0
+
+
+class CellNavigator(object):
+    """Turns and cell moves over a FairisRobot; every call returns with the robot stopped."""
+
+    def __init__(self, robot, cell_size=1.0, params=DEFAULT_MOTION, wall_width=DEFAULT_WALL_WIDTH,
+                 lidar=True):
+        self.robot, self.cell_size, self.params = robot, float(cell_size), params
+        self.lidar = lidar
+        self.dt = robot.timestep / 1000.0
+        self.tracker = HeadingTracker(robot, params.compass_gain)
+        # Distance from a cell centre to the face of a wall on that cell's edge.
+        self.wall_face = 0.5 * self.cell_size - 0.5 * wall_width
+        self.target_heading = direction_heading(nearest_direction(self.tracker.heading))
+
+    @property
+    def heading(self):
+        return self.tracker.heading
+
+    @property
+    def facing(self):
+        return nearest_direction(self.tracker.heading)
+
+    # -- primitives ------------------------------------------------------------------------
+    def step(self, left, right):
+        """Command wheel speeds (rad/s, scaled to the cap keeping their ratio) for one step."""
+        cap = self.params.max_wheel
+        scale = max(1.0, abs(left) / cap, abs(right) / cap)
+        # Clip as well: the division can leave 26.000000001, which the robot clamps with a warning.
+        self.robot.set_left_motors_velocity(max(-cap, min(cap, left / scale)))
+        self.robot.set_right_motors_velocity(max(-cap, min(cap, right / scale)))
+        if self.robot.step(self.robot.timestep) == -1:
+            raise SimulationEnded()
+        self.tracker.update()
+
+    def stop(self):
+        self.robot.stop()
+
+    def _turn_rate(self, remaining_rad):
+        """Signed turn rate (rad/s) for `remaining_rad` still to go: cap, ramp, land on it."""
+        max_rate = 2.0 * self.params.max_wheel * WHEEL_RADIUS / AXLE_LENGTH
+        rate = min(max_rate, math.sqrt(2.0 * self.params.angular_decel * abs(remaining_rad)),
+                   abs(remaining_rad) / self.dt)
+        return math.copysign(rate, remaining_rad)
+
+    def rotate(self, degrees, on_step=None):
+        """Turn in place by `degrees` (CCW positive, may exceed 360); on_step(self) after every step,
+        a true return stops the rotation there. Returns the degrees actually turned."""
+        turned = 0.0
+        while abs(degrees - turned) > self.params.turn_tolerance:
+            remaining = math.radians(degrees - turned)
+            rate = self._turn_rate(remaining)
+            before = self.tracker.heading
+            self.step(*wheel_velocities(0.0, rate))
+            turned += angle_diff(self.tracker.heading, before)
+            if on_step is not None and on_step(self):
+                break
+            if abs(rate) * self.dt >= abs(remaining) - 1e-9:
+                break   # the landing step: what is left is compass noise, not rotation
+        self.stop()
+        self.target_heading = direction_heading(nearest_direction(self.tracker.heading))
+        return turned
+
+    def turn_to(self, direction):
+        """Turn the shorter way to a direction ('N', 'E', 'S', 'W') or compass heading (deg)."""
+        target = direction_heading(direction)
+        self.rotate(angle_diff(target, self.tracker.heading))
+        self.target_heading = target
+
+    def drive(self, distance, on_cell=None):
+        """Drive `distance` m forward holding the target heading; on_cell(k) each time the robot
+        passes the k-th whole cell (k = 1, 2, ...) before the end; stops at the end. With the
+        lidar, raises BlockedMove, without moving, when the forward lidar sees an obstacle in the
+        way (the controller's idea of where it is must be wrong)."""
+        ahead = self.front_range() if self.lidar else math.inf
+        if ahead < distance + self.params.clearance:
+            raise BlockedMove('obstacle %.2f m ahead, drive needs %.2f m'
+                              % (ahead, distance + self.params.clearance))
+        start = self.tracker.distance
+        target, fixes, passed = distance, [], 0
+        while True:
+            travelled = self.tracker.distance - start
+            if self.lidar and target - travelled <= self.params.snap_window:
+                fix = self._lidar_remaining(target - travelled)
+                if fix is not None:
+                    fixes.append(travelled + fix)
+                    target = float(np.mean(fixes))
+            remaining = target - travelled
+            if remaining <= 1e-4:
+                break
+            speed = min(self.params.max_wheel * WHEEL_RADIUS,
+                        math.sqrt(2.0 * self.params.linear_decel * remaining), remaining / self.dt)
+            self.step(*wheel_velocities(speed, self.params.heading_gain * self._heading_error()))
+            travelled = self.tracker.distance - start
+            while on_cell is not None and (passed + 1) * self.cell_size <= travelled + 1e-6 \
+                    and (passed + 1) * self.cell_size < distance - 0.5 * self.cell_size:
+                passed += 1
+                on_cell(passed)
+        self.stop()
+
+    def move(self, direction, cells=1, on_cell=None):
+        """Turn to `direction` and drive `cells` cells; on_cell(k) as the robot passes the centres
+        of the cells before the last (without stopping)."""
+        self.turn_to(direction)
+        self.drive(cells * self.cell_size, on_cell)
+
+    # -- lidar ------------------------------------------------------------------------------
+    def front_range(self):
+        """Median lidar range along the target heading (m, inf when nothing is hit)."""
+        return lidar_median_range(self.robot.get_lidar_range_image(), self._heading_error(),
+                                  math.radians(self.params.front_half_width))
+
+    def _heading_error(self):
+        """Target heading minus the current one (rad, wrapped): the target's bearing from forward."""
+        return math.radians(angle_diff(self.target_heading, self.tracker.heading))
+
+    def _lidar_remaining(self, remaining):
+        """Distance to the target centre by the forward lidar, or None. A wall face ahead sits
+        wall_face + k cells beyond a cell centre; k is the one that agrees with the encoders, and
+        only within snap_tolerance of them (a cylinder or a wall end ahead fails that)."""
+        ahead = self.front_range() - self.wall_face
+        if not math.isfinite(ahead):
+            return None
+        lidar = ahead - round((ahead - remaining) / self.cell_size) * self.cell_size
+        return lidar if abs(lidar - remaining) <= self.params.snap_tolerance else None

@@ -1,0 +1,199 @@
+"""CDA 4621 Lab 4 Task 1: localize by landmark distances while covering every cell of the grid.
+
+The controller never reads the GPS or the start pose to decide anything. In every cell it enters it
+spins in place at full speed until the camera has recognised every landmark (or a full turn is
+done), takes each landmark's distance (lab4.tasks.landmark_sensing), and computes W and the cell
+probabilities (lab4.tasks.landmark_model); the best cell is where it believes it is. The first cell is the
+unknown start: this measurement localizes it. From there it follows a lawnmower walk
+(lab4.tasks.coverage_planner) with encoders and compass (lab4.tasks.navigation), marking cells visited by
+the best cell, until every cell is visited. Should the estimate ever differ from the cell the walk
+expected, it plans the rest again from the estimate. The GPS is read once per entry only to report,
+beside the estimate, where the robot really is.
+"""
+from collections import namedtuple
+
+import numpy as np
+
+from lab4.tasks.cell_filter import best_cells
+from lab4.tasks.coverage_planner import direction_between, plan_coverage
+from lab4.tasks.landmark_model import DEFAULT_SIGMA, cell_landmark_distances, cell_probabilities
+from lab4.tasks.landmark_sensing import SOURCES, rotation_to_see, spin_scan
+from lab4.tasks.log import TaskReport, format_cell_grid
+from lab4.tasks.navigation import HEADINGS, CellNavigator, SimulationEnded, angle_diff
+
+Task1Settings = namedtuple('Task1Settings', 'sigma distance_source max_entries_factor')
+Task1Settings.__new__.__defaults__ = (DEFAULT_SIGMA, 'camera', 3)
+
+Task1Entry = namedtuple('Task1Entry', [
+    'index',            # 1 for the start cell, then one per cell entered
+    'sim_time',         # s
+    'distances',        # (n_landmarks,) measured, NaN where not seen
+    'probabilities',    # (n_cells,) P(cell | this entry's distances)
+    'best_cells',       # cells tied for the maximum
+    'best_cell',        # the one the controller takes (the lowest tied number)
+    'estimate',         # (x, y) centre of best_cell
+    'visited',          # cells visited so far by estimate, in visiting order
+    'gps',              # (x, y) for comparison only
+    'gps_cell',         # the cell the GPS is in (None outside the arena)
+    'collisions',       # contacts so far
+])
+
+LOG_COLUMNS = ('entry', 'sim_time', 'best_cell', 'est_x', 'est_y', 'gps_x', 'gps_y', 'probability',
+               'correct')
+
+
+def log_row(entry):
+    """The run-log CSV row of one entry."""
+    return {'entry': entry.index, 'sim_time': entry.sim_time, 'best_cell': entry.best_cell,
+            'est_x': entry.estimate[0], 'est_y': entry.estimate[1], 'gps_x': entry.gps[0],
+            'gps_y': entry.gps[1], 'probability': entry.probabilities[entry.best_cell - 1],
+            'correct': is_correct(entry)}
+
+
+def is_correct(entry):
+    return entry.best_cells == [entry.gps_cell]
+
+
+class Task1Result(namedtuple('Task1Result', 'entries finished reason visited cells_total collisions '
+                                            'sim_time')):
+    """How a Task 1 run ended; `visited` is the robot's own (estimated) set."""
+
+    @property
+    def revisits(self):
+        return len(self.entries) - len(set(e.best_cell for e in self.entries))
+
+    @property
+    def covered_cells(self):
+        """Distinct cells the GPS was in at the entries: coverage as it really was."""
+        return len(set(e.gps_cell for e in self.entries if e.gps_cell is not None))
+
+    @property
+    def correct_entries(self):
+        return sum(1 for e in self.entries if is_correct(e))
+
+    def final_line(self):
+        return 'TASK 1 %s: %d/%d cells, %d collisions, %d/%d estimates correct, %.2f s%s' % (
+            'FINISHED' if self.finished else 'NOT FINISHED', len(self.visited), self.cells_total,
+            self.collisions, self.correct_entries, len(self.entries), self.sim_time,
+            '' if self.finished else ' (%s)' % self.reason)
+
+
+def format_entry(world, entry, landmark_names):
+    """The console block of one cell entry."""
+    lines = ['--- entry %d, t=%.2f s ---' % (entry.index, entry.sim_time),
+             'measured: ' + ', '.join('%s %.3f m' % (n, d) if np.isfinite(d) else '%s not seen' % n
+                                      for n, d in zip(landmark_names, entry.distances)),
+             'cell probabilities (rows north to south):']
+    lines += format_cell_grid(world, entry.probabilities)
+    ties = '' if len(entry.best_cells) == 1 else ' (tied: %s)' % ' '.join(map(str, entry.best_cells))
+    gps_cell = entry.gps_cell if entry.gps_cell is not None else 'outside'
+    lines.append('best cell %d at (%.2f, %.2f), p=%.4f%s | GPS (%.3f, %.3f) in cell %s: %s' % (
+        entry.best_cell, entry.estimate[0], entry.estimate[1],
+        entry.probabilities[entry.best_cell - 1], ties, entry.gps[0], entry.gps[1], gps_cell,
+        'correct' if is_correct(entry) else 'WRONG'))
+    lines.append('visited %d/%d: %s' % (len(entry.visited), world.n_cells,
+                                         ' '.join(map(str, sorted(entry.visited)))))
+    return lines
+
+
+def landmark_names(world):
+    """Colour names of the landmarks (for the console), e.g. yellow, red."""
+    names = {(1, 1, 0): 'yellow', (1, 0, 0): 'red', (0, 1, 0): 'green', (0, 0, 1): 'blue',
+             (1, 0, 1): 'magenta', (0, 1, 1): 'cyan', (1, 1, 1): 'white', (0, 0, 0): 'black'}
+    return [names.get(tuple(int(round(c)) for c in l.color), 'rgb%s' % (tuple(l.color),))
+            for l in world.landmarks]
+
+
+class Task1Controller(object):
+    """Runs Task 1 on a FairisRobot in `world` (its map), sending output to a TaskReport."""
+
+    def __init__(self, robot, world, report=None, settings=Task1Settings()):
+        if not world.landmarks:
+            raise ValueError('%s has no landmarks: Task 1 localizes by landmarks' % world.name)
+        if settings.distance_source not in SOURCES:
+            raise ValueError('distance_source must be one of %s, not %r'
+                             % (', '.join(SOURCES), settings.distance_source))
+        if not settings.sigma > 0.0 or settings.max_entries_factor < 1:
+            raise ValueError('sigma must be > 0 and max_entries_factor >= 1')
+        self.robot, self.world = robot, world
+        self.report = report or TaskReport()
+        self.settings = settings
+        # Motion on encoders and compass only, as the lab asks: the lidar never ends a drive.
+        self.navigator = CellNavigator(robot, world.cell_size, lidar=False)
+        self.distances = cell_landmark_distances(world)
+        self.names = landmark_names(world)
+        self.entries, self.visited = [], []
+
+    def run(self):
+        """Localize, then cover every cell; Task1Result (its final line is also reported)."""
+        reason, plan = '', []
+        limit = self.settings.max_entries_factor * self.world.n_cells
+        try:
+            self.navigator.step(0.0, 0.0)       # one standing step: every sensor has a reading
+            cell = self._enter(None, None)
+            while len(self.visited) < self.world.n_cells:
+                if len(self.entries) >= limit:
+                    reason = 'gave up after %d entries' % len(self.entries)
+                    break
+                if not plan or plan[0] != cell:
+                    plan = plan_coverage(self.world, cell, self.visited)
+                    if len(plan) < 2:
+                        reason = 'no unvisited cell reachable from cell %d' % cell
+                        break
+                direction = direction_between(self.world, plan[0], plan[1])
+                following = plan[2] if len(plan) > 2 else None
+                self.navigator.move(direction)
+                plan = plan[1:]
+                cell = self._enter(plan[0], direction_between(self.world, plan[0], following)
+                                   if following is not None else None)
+        except SimulationEnded:
+            reason = 'simulation ended'
+        collisions = self.robot.get_collision_count()
+        if not reason and collisions:
+            reason = '%d collisions' % collisions
+        finished = not reason and len(self.visited) == self.world.n_cells
+        result = Task1Result(self.entries, finished, reason, list(self.visited), self.world.n_cells,
+                             collisions, self.robot.get_time())
+        self.report.finish(result)
+        self.report.line(result.final_line())
+        return result
+
+    def _scan(self, expected_cell, next_direction):
+        """Spin until every landmark was recognised or a full turn is done; the distances.
+
+        The spin goes the way that, were the robot in `expected_cell` (the walk's plan), would
+        bring the unseen landmarks into view and then face `next_direction` soonest. Where the
+        robot is, is still decided by the measurement alone."""
+        return spin_scan(self.robot, self.navigator, self.world.landmarks, self.settings.distance_source,
+                         lambda seen: self._spin_sign(seen, expected_cell, next_direction))
+
+    def _spin_sign(self, seen, expected_cell, next_direction):
+        if expected_cell is None:
+            return 1.0
+        heading = self.navigator.heading
+        position = self.world.cell_center(expected_cell)
+        cost = {}
+        for sign in (1.0, -1.0):
+            turn = rotation_to_see(position, heading, self.world.landmarks, seen, sign)
+            after = heading + sign * turn
+            cost[sign] = turn + (abs(angle_diff(HEADINGS[next_direction], after))
+                                 if next_direction is not None else 0.0)
+        return 1.0 if cost[1.0] <= cost[-1.0] else -1.0
+
+    def _enter(self, expected_cell, next_direction):
+        """Measure in the current cell, report the entry; the best cell."""
+        measured = self._scan(expected_cell, next_direction)
+        probs = cell_probabilities(self.distances, measured, self.settings.sigma)
+        ties = best_cells(probs)
+        cell = ties[0]
+        if cell not in self.visited:
+            self.visited.append(cell)
+        gps = self.robot.get_gps()
+        entry = Task1Entry(len(self.entries) + 1, self.robot.get_time(), measured, probs, ties, cell,
+                           self.world.cell_center(cell), list(self.visited), (gps[0], gps[1]),
+                           self.world.cell_at(gps[0], gps[1]), self.robot.get_collision_count())
+        self.entries.append(entry)
+        for text in format_entry(self.world, entry, self.names):
+            self.report.line(text)
+        self.report.entry(entry)
+        return cell

@@ -1,0 +1,32 @@
+import argparse
+
+import pytest
+
+from lab4.common.command_line import Parser, non_negative_int, positive_float
+
+
+@pytest.mark.parametrize('text, value', [('2.5', 2.5), ('1e-3', 0.001), ('300', 300.0)])
+def test_positive_float_accepts(text, value):
+    assert positive_float(text) == value
+
+
+@pytest.mark.parametrize('text', ['0', '-5', 'nan', 'inf', '-inf', 'x', ''])
+def test_positive_float_rejects(text):
+    with pytest.raises(argparse.ArgumentTypeError, match='must be a finite number > 0'):
+        positive_float(text)
+
+
+def test_non_negative_int():
+    assert non_negative_int('0') == 0 and non_negative_int('17') == 17
+    for text in ('-1', '1.5', 'x'):
+        with pytest.raises(argparse.ArgumentTypeError, match='must be a whole number >= 0'):
+            non_negative_int(text)
+
+
+def test_parser_errors_are_one_line(capsys):
+    parser = Parser(prog='tool')
+    parser.add_argument('--seconds', type=positive_float)
+    with pytest.raises(SystemExit) as exit_info:
+        parser.parse_args(['--seconds', '-5'])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err == "error: argument --seconds: must be a finite number > 0, not '-5'\n"

@@ -1,0 +1,43 @@
+import os
+
+from lab4.common.paths import PKG_DIR
+from lab4.localization.benchmark import main
+
+
+
+def test_benchmark_on_the_synthetic_bag(capsys):
+    data = os.path.join(PKG_DIR, 'data')
+    assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                 '--tags', os.path.join(data, 'synthetic_tags.csv'),
+                 '--cell', '0.2', '--heading-bins', '18']) == 0
+    out = capsys.readouterr().out
+    assert 'resolution 0.2 m / 20 deg: 50 x 40 x 18 = 36000 states' in out
+    for phrase in ('read', 'motion', 'measurement', 'steps/s', 'peak memory', 'filter median',
+                   'odometry alone median'):
+        assert phrase in out
+    assert out.count('resolution') == 1
+
+
+def test_benchmark_bad_input(tmp_path, capsys):
+    assert main(['--bag', str(tmp_path / 'none.bag'),
+                 '--tags', os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv')]) == 2
+    assert capsys.readouterr().err.startswith('error: bag not found')
+
+
+def test_benchmark_without_the_course_data_says_where_it_goes(tmp_path, capsys, monkeypatch):
+    import lab4.localization.benchmark as benchmark
+    monkeypatch.setattr(benchmark, 'package_path', lambda *parts: os.path.join(str(tmp_path), *parts))
+    monkeypatch.setenv('LAB4_DATA_DIR', str(tmp_path / 'nowhere'))
+    assert benchmark.main([]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith('error: tag map not found')
+    assert 'put lab4.bag and tag_groundtruth.csv in data/ or set LAB4_DATA_DIR' in err[0]
+
+
+def test_benchmark_rejects_a_zero_resolution(capsys):
+    data = os.path.join(PKG_DIR, 'data')
+    for flags, message in ((['--heading-bins', '0'], 'error: heading bins must be a positive'),
+                           (['--cell', '0'], 'error: grid cell size must be positive')):
+        assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                     '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags) == 2
+        assert capsys.readouterr().err.startswith(message)

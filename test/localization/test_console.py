@@ -1,0 +1,76 @@
+import math
+
+import pytest
+
+from lab4.localization.bag_reader import BagStream, OdomEvent, TagEvent
+from lab4.localization.console import COLUMNS, id_ranges, problem_line, step_line, summary_line
+from lab4.localization.grid_filter import Step
+
+
+def test_step_line_is_parseable():
+    step = Step('measurement', 1522430694.667, (17, 2, 10), (1.65, 0.15, math.pi / 2), 0.5194,
+                (0.0, 0.0, 0.0), (1.65, 0.15, math.pi / 2), ())
+    line = step_line(step)
+    fields = line.split()
+    assert len(fields) == len(COLUMNS.split()) - 1
+    assert fields[0] == 'measurement'
+    assert float(fields[1]) == 1522430694.667
+    assert [int(v) for v in fields[2:5]] == [17, 2, 10]
+    assert [float(v) for v in fields[5:8]] == [1.65, 0.15, 90.0]
+    assert float(fields[8]) == 0.5194
+    assert not line.startswith('#')
+
+
+def test_summary_line():
+    counts = dict(steps=10, motion=4, measurement=6, detections=9, unknown_tags=2,
+                  no_known_tag=1, collapsed=0)
+    line = summary_line(counts, ((0.05, 0.2), (0.2, 0.4)), 1.5)
+    assert line.startswith('# summary: 10 steps (4 motion, 6 measurement)')
+    assert '2 unknown tag ids skipped' in line and 'wall 1.50 s' in line
+    assert 'INTERRUPTED' in summary_line(counts, ((0.05, 0.2), (0.2, 0.4)), 1.5, True)
+
+
+def test_id_ranges():
+    assert id_ranges({69, 50, 51, 52, 67, 68, 60}) == '50..52, 60, 67..69'
+    assert id_ranges([0, 4, 8, 9, 10, 11, 12, 13, 30]) == '0, 4, 8..13, 30'
+    assert id_ranges([]) == ''
+
+
+ODOM = OdomEvent(1.0, 0.0, 0.0, 0.0)
+TAGS = TagEvent(1.1, ((50, 2.0, 0.0, 0.1),))
+
+
+def _stream(events, **counts):
+    base = dict(odom=3, tag_arrays=2, empty_tag_arrays=0, tag_events=0, detections=0,
+                nonfinite=0)
+    base.update(counts)
+    return BagStream('/data/x.bag', '/odom', '/tag_detections', events, base)
+
+
+def _counts(**kw):
+    counts = dict(steps=5, motion=3, measurement=2, detections=2, unknown_tags=0,
+                  no_known_tag=0, collapsed=0)
+    counts.update(kw)
+    return counts
+
+
+@pytest.mark.parametrize('stream, counts, expected', [
+    (_stream([], tag_arrays=2, empty_tag_arrays=2, nonfinite=3), _counts(),
+     'no usable event in /data/x.bag (3 /odom messages, 2 /tag_detections arrays of which 2 '
+     'empty, 3 non-finite values): is it a lab4 bag, with odom_topic and tag_topic its topics?'),
+    (_stream([TAGS], tag_events=1, nonfinite=3), _counts(),
+     'no usable odometry in /data/x.bag (3 /odom messages, every one non-finite or none): no '
+     'motion step was possible'),
+    (_stream([ODOM], empty_tag_arrays=2), _counts(),
+     'no tag detection in /data/x.bag (2 /tag_detections arrays, 2 of them empty): no '
+     'measurement step was possible'),
+    (_stream([ODOM, TAGS], tag_events=1), _counts(detections=0, measurement=0, unknown_tags=4),
+     "none of the bag's tag ids 50..52, 60 is in the tag map /maps/t.csv: is tags:= the map "
+     "of this bag?"),
+    (_stream([ODOM, TAGS], tag_events=1), _counts(measurement=0, collapsed=2),
+     'every measurement (2) was skipped by the collapse guard: check range_noise, '
+     'bearing_noise and outlier_probability'),
+    (_stream([ODOM, TAGS], tag_events=1), _counts(), None),
+])
+def test_problem_line_says_why_a_run_could_do_nothing(stream, counts, expected):
+    assert problem_line(stream, counts, {50, 51, 52, 60}, '/maps/t.csv') == expected

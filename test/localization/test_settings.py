@@ -1,0 +1,77 @@
+import math
+
+import pytest
+
+from lab4.localization.grid_filter import GridFilter
+from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
+                                        load_defaults, make_grid, non_negative, optional_number,
+                                        rviz_choice)
+
+
+def test_defaults_are_the_spec_values():
+    params = load_defaults()
+    grid = make_grid(params)
+    assert (grid.nx, grid.ny, grid.nk, grid.cell) == (100, 80, 36, 0.1)
+    args = filter_arguments(params)
+    assert args['start'] == pytest.approx((1.65, 0.15, math.radians(90)))
+    assert args['range_noise'] == 0.05
+    assert args['bearing_noise'] == pytest.approx(math.radians(5))
+    assert args['translation_noise'] == 0.05
+    assert args['rotation_noise'] == pytest.approx(math.radians(5))
+    GridFilter(grid, {1: (1.0, 1.0, 0.0)}, **args)   # every argument is one the filter takes
+
+
+@pytest.mark.parametrize('name, value', [('cell', 'big'), ('heading_bins', 3.5),
+                                         ('range_noise', float('inf')), ('start_x', True)])
+def test_bad_parameters(name, value):
+    params = dict(load_defaults(), **{name: value})
+    with pytest.raises(SettingsError, match=name):
+        make_grid(params)
+        filter_arguments(params)
+
+
+def test_optional_numbers_of_the_node():
+    # rate, progress_percent, wait_for_subscribers and the display throttles (rosrun _rate:=abc
+    # must be one error line, not a traceback).
+    assert optional_number({}, 'rate', 0.0) == 0.0
+    assert optional_number({'rate': 2}, 'rate', 0.0) == 2.0
+    for value in ('abc', float('nan'), None, True):
+        with pytest.raises(SettingsError, match='parameter rate must be a finite number'):
+            optional_number({'rate': value}, 'rate', 0.0)
+
+
+def test_rate_must_not_be_negative():
+    # roslaunch hands rate:=1 over as an int, rate:=0.5 as a float, rate:=fast as a string.
+    meaning = '0 = as fast as possible'
+    assert non_negative({'rate': 1}, 'rate', 0.0, meaning) == 1.0
+    assert non_negative({'rate': 0.5}, 'rate', 0.0, meaning) == 0.5
+    assert non_negative({}, 'rate', 0.0, meaning) == 0.0
+    with pytest.raises(SettingsError) as err:
+        non_negative({'rate': -1}, 'rate', 0.0, meaning)
+    assert str(err.value) == 'rate must be >= 0 (0 = as fast as possible), got -1'
+    with pytest.raises(SettingsError, match="parameter rate must be a finite number, got 'fast'"):
+        non_negative({'rate': 'fast'}, 'rate', 0.0, meaning)
+    with pytest.raises(SettingsError) as err:
+        non_negative({'watch_grace': -2.5}, 'watch_grace', 30.0)
+    assert str(err.value) == 'watch_grace must be >= 0, got -2.5'
+
+
+def test_rviz_choice():
+    assert rviz_choice({}) == 'auto'
+    # roslaunch hands `rviz:=true` over as a boolean
+    assert rviz_choice({'rviz': True}) == 'true' and rviz_choice({'rviz': 'False'}) == 'false'
+    with pytest.raises(SettingsError, match="rviz must be auto, true or false, got 'maybe'"):
+        rviz_choice({'rviz': 'maybe'})
+
+
+def test_missing_default_bag_falls_back_to_the_synthetic_bag(tmp_path):
+    default, tags = str(tmp_path / 'lab4.bag'), str(tmp_path / 'tags.csv')
+    args = (default, tags, 'syn.bag', 'syn.csv')
+    bag, tag_map, note = choose_inputs(default, tags, *args)
+    assert (bag, tag_map) == ('syn.bag', 'syn.csv') and 'not found' in note
+    # Explicit tags are kept.
+    assert choose_inputs(default, 'mine.csv', *args)[:2] == ('syn.bag', 'mine.csv')
+    # An explicit (even missing) bag is never replaced; an existing default is used.
+    assert choose_inputs('/elsewhere.bag', tags, *args) == ('/elsewhere.bag', tags, None)
+    (tmp_path / 'lab4.bag').write_bytes(b'')
+    assert choose_inputs(default, tags, *args) == (default, tags, None)

@@ -1,0 +1,147 @@
+import math
+
+import numpy as np
+import pytest
+
+from lab4.maze.collision import ROBOT_RADIUS
+from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
+from lab4.maze.simulation import LIDAR_ANGLES, NOISE_PROFILES, MazeSimulation, noise_parameters
+from lab4.maze.world import StartPose, load_world
+
+
+@pytest.fixture(scope='module')
+def task1():
+    return load_world('task1')
+
+
+@pytest.fixture(scope='module')
+def task2():
+    return load_world('task2')
+
+
+def run(sim, left, right, steps):
+    sim.set_wheel_velocities(left, right)
+    for _ in range(steps):
+        assert sim.step()
+
+
+def test_straight_drive_for_a_known_wheel_angle(task1):
+    sim = MazeSimulation(task1, StartPose(-2.0, -2.0, math.pi / 2))
+    run(sim, 8.0, 8.0, 100)                      # 8 rad/s for 3.2 s = 25.6 rad per wheel
+    assert sim.encoders == pytest.approx([25.6] * 4)
+    assert (sim.x, sim.y) == pytest.approx((-2.0, -2.0 + 25.6 * WHEEL_RADIUS))
+    assert sim.compass() == 90
+    assert sim.time == pytest.approx(3.2)
+
+
+def test_spin_for_known_wheel_angles(task1):
+    sim = MazeSimulation(task1, StartPose(0.0, 0.0, 0.0))
+    wheel = 0.25 * math.pi * AXLE_LENGTH / WHEEL_RADIUS          # each side's angle for 90 degrees
+    steps = 50
+    run(sim, -wheel / (steps * 0.032), wheel / (steps * 0.032), steps)
+    assert math.degrees(sim.theta) == pytest.approx(90.0)
+    assert sim.compass() == 90
+    assert sim.encoders == pytest.approx([-wheel, wheel, -wheel, wheel])
+    assert (sim.x, sim.y) == pytest.approx((0.0, 0.0), abs=1e-12)
+
+
+def test_compass_convention_and_gps_offset(task1):
+    for theta, expected in ((0.0, 0), (math.pi / 2, 90), (math.pi, 180), (-math.pi / 2, 270),
+                            (math.radians(-0.3), 0), (math.radians(359.4), 359)):
+        sim = MazeSimulation(task1, StartPose(0.5, -0.5, theta))
+        assert sim.compass() == expected
+        gx, gy, _ = sim.gps()
+        assert (gx, gy) == pytest.approx((0.5 + 0.02 * math.cos(theta), -0.5 + 0.02 * math.sin(theta)))
+
+
+def test_lidar_fairis_order_and_distances(task2):
+    sim = MazeSimulation(task2, StartPose(0.0, 0.0, math.pi / 2))     # cell 13 facing north
+    ranges = sim.lidar()
+    assert len(ranges) == 800
+    assert LIDAR_ANGLES == pytest.approx([3.14 - i * 6.28 / 799 for i in range(800)])   # FAIRIS_FACTS
+    back, left, front, right = ranges[[0, 200, 400, 600]]
+    assert front == pytest.approx(0.49) and back == pytest.approx(0.49)    # 0.494 at 1 cm resolution
+    assert left == pytest.approx(2.49) and right == pytest.approx(2.49)    # open west/east rows
+    sim.teleport(-1.0, 1.0, 0.0)                       # cell 7 (walls W N S) facing east
+    back, left, front, right = sim.lidar()[[0, 200, 400, 600]]
+    assert (back, left) == pytest.approx((0.49, 0.49))
+    assert front == pytest.approx(3.49) and right == pytest.approx(0.49 / abs(math.sin(LIDAR_ANGLES[600])), abs=0.01)
+
+
+def test_lidar_sees_the_landmark_cylinder(task1):
+    sim = MazeSimulation(task1, StartPose(0.0, 0.0, math.pi / 4))       # facing NE
+    forward = sim.lidar()[400]
+    # Ray 400 is 0.0039 rad right of forward: it still meets the red cylinder near its front.
+    assert forward == pytest.approx(math.hypot(2.5, 2.5) - 0.25, abs=0.01)
+
+
+def test_robot_cannot_enter_a_wall_and_the_collision_is_counted(task2):
+    sim = MazeSimulation(task2, StartPose(0.0, 0.0, math.pi / 2))
+    run(sim, 26.0, 26.0, 60)                     # full speed north into the wall y=0.5
+    assert sim.y <= 0.5 - 0.006 - ROBOT_RADIUS + 1e-9
+    assert sim.y == pytest.approx(0.5 - 0.006 - ROBOT_RADIUS, abs=1e-3)
+    assert sim.collisions == 1
+    assert sim.encoders[0] == pytest.approx(26.0 * 60 * 0.032)   # wheels kept turning (slip)
+    run(sim, -10.0, -10.0, 10)
+    run(sim, 10.0, 10.0, 20)
+    assert sim.collisions == 2
+
+
+def test_velocity_is_clamped(task1):
+    sim = MazeSimulation(task1, StartPose(0.0, 0.0, 0.0))
+    assert sim.set_wheel_velocities(40.0, -30.0) == ['left', 'right']
+    assert (sim.left, sim.right) == (26.0, -26.0)
+
+
+def test_max_time_ends_the_simulation(task1):
+    sim = MazeSimulation(task1, StartPose(0.0, 0.0, 0.0), max_time=0.32)
+    assert sum(sim.step() for _ in range(20)) == 10
+    assert sim.ended and sim.time == pytest.approx(0.32)
+
+
+def drive_noisy(world, seed, read_lidar_every):
+    sim = MazeSimulation(world, StartPose(0.0, 0.0, math.pi / 2), seed=seed, noise='noisy')
+    out = []
+    sim.set_wheel_velocities(5.0, 5.5)
+    for k in range(60):
+        sim.step()
+        if k % read_lidar_every == 0:
+            sim.lidar()
+        out.append((sim.x, sim.y, sim.compass()))
+    return out, sim.lidar().copy()
+
+
+def test_noise_is_seeded_and_independent_of_what_is_read(task2):
+    a, lidar_a = drive_noisy(task2, 7, 1)
+    b, lidar_b = drive_noisy(task2, 7, 5)
+    c, lidar_c = drive_noisy(task2, 8, 1)
+    assert a == b and np.array_equal(lidar_a, lidar_b)
+    assert a != c and not np.array_equal(lidar_a, lidar_c)
+
+
+def test_noisy_profile_actually_perturbs(task2):
+    clean = MazeSimulation(task2, StartPose(0.0, 0.0, math.pi / 2)).lidar()
+    noisy = MazeSimulation(task2, StartPose(0.0, 0.0, math.pi / 2), noise='noisy').lidar()
+    finite = np.isfinite(clean) & np.isfinite(noisy)
+    spread = np.std(noisy[finite] - clean[finite])
+    assert 0.07 < spread < 0.13                                  # sigma 0.1 m
+    assert set(NOISE_PROFILES) >= {'default', 'noisy'}
+
+
+def test_noise_parameters():
+    assert noise_parameters('default')['lidar_sigma'] == 0.0
+    assert noise_parameters({'compass_sigma': 2})['compass_sigma'] == 2.0
+    with pytest.raises(ValueError, match='unknown noise profile'):
+        noise_parameters('loud')
+    with pytest.raises(ValueError, match='unknown noise parameter'):
+        noise_parameters({'lidar_bias': 1})
+
+
+def test_every_sensor_reads_the_same_within_a_step_and_anew_after_a_teleport(task2):
+    sim = MazeSimulation(task2, StartPose(0.0, 0.0, math.pi / 2), seed=3, noise='noisy')
+    sim.set_wheel_velocities(5.0, 5.5)
+    sim.step()
+    first = (sim.compass(), sim.gps(), sim.lidar().copy())
+    assert (sim.compass(), sim.gps()) == first[:2] and np.array_equal(sim.lidar(), first[2])
+    sim.teleport(1.0, 0.0, 0.0)
+    assert sim.gps() == pytest.approx((1.0 + 0.02, 0.0, 0.0)) and sim.compass() != first[0]

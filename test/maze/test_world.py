@@ -1,0 +1,228 @@
+import math
+import os
+
+import numpy as np
+import pytest
+
+from lab4.maze.collision import ROBOT_RADIUS
+from lab4.maze.world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, default_world,
+                             is_world_path, load_fairis_xml, load_world, package_worlds,
+                             parse_fairis_xml, parse_world_yaml, resolve_start)
+
+SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
+              '11:1000 12:0101 13:0101 14:0101 15:0110 16:1000 17:0101 18:0101 19:0101 20:0010 '
+              '21:1001 22:0101 23:0101 24:0101 25:0011')
+
+
+@pytest.fixture
+def maze8(course_data):
+    return load_fairis_xml(os.path.join(course_data, 'fairis', 'maze8.xml'))
+
+
+@pytest.fixture
+def maze7(course_data):
+    return load_fairis_xml(os.path.join(course_data, 'fairis', 'maze7.xml'))
+
+
+def test_maze8_wall_table_equals_spec(maze8):
+    table = ' '.join('%d:%s' % (c, maze8.wall_string(c)) for c in range(1, 26))
+    assert table == SPEC_MAZE8
+
+
+def test_maze7_is_open_with_corner_landmarks(maze7):
+    assert (maze7.rows, maze7.cols) == (5, 5)
+    assert maze7.wall_string(13) == '0000' and maze7.wall_string(1) == '1100'
+    colours = {(l.x, l.y): l.color for l in maze7.landmarks}
+    assert colours == {(-2.5, 2.5): (1, 1, 0), (2.5, 2.5): (1, 0, 0),
+                       (-2.5, -2.5): (0, 1, 0), (2.5, -2.5): (0, 0, 1)}
+    assert all(l.radius == 0.25 for l in maze7.landmarks)
+    assert len(maze7.starts) == 25
+
+
+def test_cell_numbering(maze7):
+    assert maze7.cell_center(1) == (-2.0, 2.0)
+    assert maze7.cell_center(5) == (2.0, 2.0)
+    assert maze7.cell_center(21) == (-2.0, -2.0)
+    assert maze7.cell_center(25) == (2.0, -2.0)
+    assert all(maze7.cell_at(*maze7.cell_center(c)) == c for c in range(1, 26))
+    assert maze7.cell_at(3.0, 0.0) is None
+    assert maze7.neighbour(1, 'E') == 2 and maze7.neighbour(1, 'S') == 6 and maze7.neighbour(1, 'N') is None
+
+
+def test_open_neighbours_respect_walls(maze8):
+    assert maze8.open_neighbours(7) == [('E', 8)]          # 7 is 1101: only east is open
+    assert maze8.open_neighbours(11) == [('N', 6), ('E', 12), ('S', 16)]
+
+
+def test_size_comes_from_the_file():
+    text = ('<world><wall x1="0" y1="0" x2="7" y2="0"/><wall x1="0" y1="1" x2="7" y2="1"/>'
+            '<wall x1="0" y1="0" x2="0" y2="1"/><wall x1="7" y1="0" x2="7" y2="1"/></world>')
+    corridor = parse_fairis_xml(text)
+    assert (corridor.rows, corridor.cols) == (1, 7)
+    assert corridor.wall_string(1) == '1101' and corridor.wall_string(4) == '0101'
+
+
+@pytest.mark.parametrize('text, message', [
+    ('<world><wall x1="0" y1="0" x2="1"', 'not valid XML'),
+    ('<maze></maze>', 'expected <world>'),
+    ('<world><wall x1="0" y1="0" x2="1"/></world>', "missing attribute 'y2'"),
+    ('<world><wall x1="0" y1="a" x2="1" y2="0"/></world>', 'not a number'),
+    ('<world></world>', 'no walls'),
+    ('<world><wall x1="0" y1="0" x2="1.5" y2="0"/><wall x1="0" y1="1" x2="1.5" y2="1"/></world>',
+     'not a whole number'),
+])
+def test_malformed_files_give_clear_errors(text, message):
+    with pytest.raises(MazeError, match=message):
+        parse_fairis_xml(text, name='bad.xml')
+
+
+BOX = ('<wall x1="0" y1="0" x2="2" y2="0"/><wall x1="0" y1="1" x2="2" y2="1"/>'
+       '<wall x1="0" y1="0" x2="0" y2="1"/><wall x1="2" y1="0" x2="2" y2="1"/>')
+
+
+@pytest.mark.parametrize('extra, message', [
+    ('<wall x1="1" y1="0" x2="1" y2="1" width="-1"/>', r'wall #5 \(1, 0\)-\(1, 1\) has width -1; it must be > 0'),
+    ('<wall x1="1" y1="0" x2="1" y2="1" width="0"/>', 'wall #5 .* has width 0; it must be > 0'),
+    ('<wall x1="1" y1="0.5" x2="1" y2="0.5"/>', r'wall #5 \(1, 0.5\)-\(1, 0.5\) has zero length'),
+    ('<wall x1="0" y1="0" x2="1e6" y2="0"/>', 'the walls span 1e\\+06 x 1 m, more than the 100 x 100 cells'),
+])
+def test_degenerate_walls_and_huge_arenas_are_one_line_errors(extra, message):
+    parse_fairis_xml('<world>%s</world>' % BOX)       # the box alone is fine
+    with pytest.raises(MazeError, match='^bad.xml: ' + message) as err:
+        parse_fairis_xml('<world>%s%s</world>' % (BOX, extra), name='bad.xml')
+    assert '\n' not in str(err.value)
+
+
+def test_the_size_limit_is_inclusive_and_cell_size_must_be_positive():
+    n = MAX_CELLS_PER_SIDE
+    square = [[0, 0, n, 0], [0, n, n, n], [0, 0, 0, n], [n, 0, n, n]]
+    assert parse_world_yaml(str({'walls': square})).n_cells == n * n
+    wider = square + [[n, 0, n + 1, 0]]
+    with pytest.raises(MazeError, match='101 x 100 m, more than'):
+        parse_world_yaml(str({'walls': wider}))
+    with pytest.raises(MazeError, match='cell size 0 m; it must be > 0'):
+        parse_world_yaml(str({'walls': square, 'cell_size': 0}))
+
+
+def test_missing_start_list_is_an_error_only_when_needed(maze7):
+    text = '<world><wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/></world>'
+    world = parse_fairis_xml(text, name='nostart.xml')
+    with pytest.raises(MazeError, match='no start positions'):
+        world.start(0)
+    assert maze7.start(0).x == -2.0
+
+
+def test_require_starts_names_the_world_without_starts(maze7):
+    text = '<world><wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/></world>'
+    with pytest.raises(MazeError, match='nostart.xml: no start positions'):
+        parse_fairis_xml(text, name='nostart.xml').require_starts()
+    maze7.require_starts()
+
+
+def test_default_world_of_each_task():
+    assert [default_world(t) for t in (1, '1', 2, '2', 'none')] == ['task1', 'task1', 'task2', 'task2', 'task1']
+    assert set(default_world(t) for t in (1, 2)) <= set(package_worlds())
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(MazeError, match='cannot read maze file'):
+        load_fairis_xml(str(tmp_path / 'nope.xml'))
+
+
+@pytest.mark.parametrize('name, xml', [('task1', 'maze7.xml'), ('task2', 'maze8.xml')])
+def test_package_worlds_equal_the_fairis_files(course_data, name, xml):
+    ours = load_world(name)
+    theirs = load_world(os.path.join(course_data, 'fairis', xml))
+    assert ours == theirs
+    assert [ours.wall_string(c) for c in range(1, 26)] == [theirs.wall_string(c) for c in range(1, 26)]
+
+
+def test_package_worlds_differ_from_each_other():
+    assert load_world('task1') != load_world('task2')
+    assert package_worlds() == ['task1', 'task2']
+
+
+def test_unknown_world_and_bad_yaml(tmp_path):
+    with pytest.raises(MazeError, match="unknown world 'maze9'.*task1, task2"):
+        load_world('maze9')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('walls: [[0, 0, 1]]\n')
+    with pytest.raises(MazeError, match='malformed world file'):
+        load_world(str(bad))
+    bad.write_text('walls: [\n')
+    with pytest.raises(MazeError, match='not valid YAML'):
+        load_world(str(bad))
+    with pytest.raises(MazeError, match='cannot read'):
+        load_world(str(tmp_path / 'missing.xml'))
+
+
+def test_resolve_start():
+    world = load_world('task2')
+    rng = np.random.default_rng(0)
+    assert resolve_start(world, 'index:4', rng) == world.starts[4]
+    assert resolve_start(world, 'cell:7', rng) == (-1.0, 1.0, 1.57079633)
+    drawn = {resolve_start(world, 'random', np.random.default_rng(s)) for s in range(20)}
+    assert drawn <= set(world.starts) and len(drawn) > 5
+    for spec, message in (('cell:99', 'no cell 99'), ('cell:0', 'no cell 0'),
+                          ('index:25', 'out of range'), ('north', 'start must be'),
+                          ('cell:x', 'start must be')):
+        with pytest.raises(MazeError, match=message):
+            resolve_start(world, spec, rng)
+
+
+def test_start_outside_the_arena_and_empty_start_list():
+    walls = '<wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/>'
+    outside = parse_fairis_xml('<world>%s<startPositions><pos x="3" y="0.5" theta="0"/>'
+                               '</startPositions></world>' % walls, name='out.xml')
+    with pytest.raises(MazeError, match='outside the arena'):
+        resolve_start(outside, 'random', np.random.default_rng(0))
+    empty = parse_fairis_xml('<world>%s<startPositions/></world>' % walls, name='empty.xml')
+    with pytest.raises(MazeError, match='no start positions'):
+        resolve_start(empty, 'random', np.random.default_rng(0))
+    assert resolve_start(empty, 'cell:1', np.random.default_rng(0)) == (0.5, 0.5, math.pi / 2)
+
+
+def test_check_start_rejects_a_footprint_on_a_wall_or_a_landmark():
+    world = load_world('task1')        # open 5x5, cylinders of radius 0.25 at the corners
+    face = 2.5 - 0.006                 # the north wall's face
+    assert check_start(world, StartPose(0.0, face - ROBOT_RADIUS - 1e-9, 0.0))   # just clear
+    with pytest.raises(MazeError) as err:
+        check_start(world, StartPose(0.0, face - ROBOT_RADIUS + 0.01, 0.0))
+    assert str(err.value) == ('task1: start (0, 2.384) overlaps wall #3 (2.5, 2.5)-(-2.5, 2.5) '
+                              '(the robot is a disc of radius 0.12 m)')
+    with pytest.raises(MazeError, match=r'start \(-2.3, 2.3\) overlaps landmark #1 at \(-2.5, 2.5\) '):
+        check_start(world, StartPose(-2.3, 2.3, 0.0))
+    with pytest.raises(MazeError, match=r'start \(-2.4, 2.4\) overlaps wall #1 .*, wall #3 .*, landmark #1'):
+        check_start(world, StartPose(-2.4, 2.4, 0.0))
+    with pytest.raises(MazeError, match='outside the arena'):
+        check_start(world, StartPose(2.5, 0.0, 0.0))
+
+
+def test_resolve_start_applies_check_start_to_every_kind_of_start():
+    text = ('<world>%s<landmark x="0.5" y="0.5" height="1" red="1" green="0" blue="0"/>'
+            '<startPositions><pos x="1.5" y="0.9" theta="0"/></startPositions></world>' % BOX)
+    world = parse_fairis_xml(text, name='lm.xml')
+    rng = np.random.default_rng(0)
+    for spec, message in (('index:0', r'start \(1.5, 0.9\) overlaps wall #2'),
+                          ('random', r'start \(1.5, 0.9\) overlaps wall #2'),
+                          ('cell:2', r'start \(1.5, 0.9\) overlaps wall #2'),
+                          ('cell:1', r'start \(0.5, 0.5\) overlaps landmark #1')):
+        with pytest.raises(MazeError, match='^lm.xml: ' + message):
+            resolve_start(world, spec, rng)
+
+
+@pytest.mark.parametrize('name', ['task1', 'task2'])
+def test_every_course_start_and_cell_centre_is_a_valid_start(name):
+    world = load_world(name)
+    for pose in world.starts:
+        assert check_start(world, pose) == pose
+    for x, y in world.cell_centers():
+        check_start(world, StartPose(x, y, 0.0))
+
+
+def test_is_world_path_tells_files_from_package_world_names(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert not is_world_path('task1') and not is_world_path('mymaze')
+    assert is_world_path('maze7.xml') and is_world_path('w.yaml') and is_world_path('../x/mymaze')
+    (tmp_path / 'mymaze').write_text('walls: [[0, 0, 1, 0], [0, 1, 1, 1]]\n')
+    assert load_world('mymaze').n_cells == 1       # a bare name that is a file here is a path

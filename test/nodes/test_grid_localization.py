@@ -1,0 +1,215 @@
+"""src/lab4/nodes/grid_localization.py run in-process: the parameter server is a dict and the
+publishers are stand-ins (no master). Covers what the node itself decides: relative paths, the
+run file and PNG beside the CSV, the errors of runs that could do nothing, `rate`, and lingering
+after the bag for rviz."""
+import importlib
+import math
+import os
+import sys
+import types
+
+import numpy as np
+import pytest
+import rospy
+
+from lab4.localization import synthetic_bag
+from lab4.common.paths import PKG_DIR
+from lab4.localization.trajectory_plot import main as plot_main, read_run_file, run_file_path
+
+SYNTHETIC_BAG = os.path.join(PKG_DIR, 'data', 'synthetic.bag')
+SYNTHETIC_TAGS = os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv')
+
+
+class _Message(object):
+    """Stands in for lab4/PoseEstimate (generated into the devel space, not src/)."""
+
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+        self.header = types.SimpleNamespace()
+
+
+class _Publisher(object):
+    """rospy.Publisher without a master: nobody subscribes."""
+
+    def __init__(self, *args, **kwargs):
+        self.sent = []
+
+    def get_num_connections(self):
+        return 0
+
+    def publish(self, msg):
+        self.sent.append(msg)
+
+
+@pytest.fixture(scope='module')
+def node_module():
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setitem(sys.modules, 'lab4.msg', types.SimpleNamespace(PoseEstimate=_Message))
+        mp.delitem(sys.modules, 'lab4.nodes.grid_localization', raising=False)
+        yield importlib.import_module('lab4.nodes.grid_localization')
+    sys.modules.pop('lab4.nodes.grid_localization', None)
+
+
+def _run(node_module, mp, params, display=None):
+    """Run the node with private parameters `params` (launch_dir among them); its exit status."""
+    mp.setattr(rospy, 'get_param',
+               lambda name, default=None: dict(params) if name == '~'
+               else params.get(name.lstrip('~'), default))
+    mp.setattr(rospy, 'Publisher', _Publisher)
+    if display is None:
+        mp.delenv('DISPLAY', raising=False)
+    else:
+        mp.setenv('DISPLAY', display)
+    return node_module.GridLocalizationNode().run()
+
+
+@pytest.fixture(scope='module')
+def synthetic_run(node_module, tmp_path_factory):
+    """The shipped synthetic bag, every path given relative to the launch directory."""
+    folder = tmp_path_factory.mktemp('launch_dir')
+    params = dict(bag=os.path.relpath(SYNTHETIC_BAG, str(folder)),
+                  tags=os.path.relpath(SYNTHETIC_TAGS, str(folder)), output='out/run.csv',
+                  launch_dir=str(folder), progress_percent=0)
+    with pytest.MonkeyPatch.context() as mp:
+        status = _run(node_module, mp, params)
+    return status, folder
+
+
+def test_relative_paths_are_taken_from_the_launch_directory(synthetic_run):
+    status, folder = synthetic_run
+    assert status == 0
+    assert (folder / 'out' / 'run.csv').is_file() and (folder / 'out' / 'run.png').is_file()
+
+
+def test_run_file_names_the_run_inputs(synthetic_run):
+    _, folder = synthetic_run
+    info, problem = read_run_file(str(folder / 'out' / 'run.csv'))
+    assert problem is None
+    assert info == dict(bag=SYNTHETIC_BAG, tags=SYNTHETIC_TAGS, odom_topic='/odom',
+                        start=(1.65, 0.15, 90.0), extent=(0.0, 10.0, 0.0, 8.0))
+
+
+def test_plot_command_draws_the_run_figure(synthetic_run, capsys):
+    import matplotlib.image
+    _, folder = synthetic_run
+    csv_path = str(folder / 'out' / 'run.csv')
+    out = str(folder / 'command.png')
+    assert plot_main([csv_path, '--out', out]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.strip() == out and not captured.err
+    run_png = matplotlib.image.imread(str(folder / 'out' / 'run.png'))
+    command_png = matplotlib.image.imread(out)
+    assert run_png.shape == command_png.shape
+    assert np.array_equal(run_png, command_png)
+
+
+def _tiny_bag(path, odometry_value=0.0, detections=((50, 0.0, 0.05, 2.0),)):
+    """A 2 s lab4-style bag: odometry driving 0.4 m ahead (every value `odometry_value` if that
+    is not 0, e.g. NaN), and a detection array of `detections` every 0.5 s."""
+    stamps = 1600000000.0 + 0.05 * np.arange(40)
+    odom = np.column_stack([0.01 * np.arange(40), np.zeros(40), np.zeros(40)])
+    if odometry_value:
+        odom[:] = odometry_value
+    frames = [(float(t), float(t) + 0.25, tuple(detections)) for t in stamps[5::10]]
+    run = synthetic_bag.Run(stamps, odom, odom, np.zeros((40, 2)), frames)
+    synthetic_bag.write_bag(path, run, synthetic_bag.DEFAULTS)
+    return path
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    return dict(bag=_tiny_bag(str(tmp_path / 'tiny.bag')), tags=SYNTHETIC_TAGS,
+                output=str(tmp_path / 'run.csv'), progress_percent=0)
+
+
+def test_a_tiny_bag_runs(node_module, monkeypatch, tiny, capsys):
+    assert _run(node_module, monkeypatch, tiny) == 0
+    assert not capsys.readouterr().err
+
+
+def test_tag_map_without_the_bag_ids_is_an_error(node_module, monkeypatch, tiny, tmp_path,
+                                                  capsys):
+    tags = tmp_path / 'other_tags.csv'
+    tags.write_text('tag_id, X, Y, Z (meters)\n0, 1.0, 1.0, 0.3\n1, 2.0, 1.0, 0.3\n')
+    tiny['bag'] = _tiny_bag(str(tmp_path / 'ids.bag'),
+                            detections=((50, 0.0, 0.05, 2.0), (53, 0.5, 0.05, 3.0)))
+    assert _run(node_module, monkeypatch, dict(tiny, tags=str(tags))) == 2
+    captured = capsys.readouterr()
+    assert captured.out.splitlines()[-1].startswith('# summary: ')
+    assert captured.err.splitlines() == [
+        "error: none of the bag's tag ids 50, 53 is in the tag map %s: is tags:= the map of "
+        "this bag?" % tags]
+    # The series and the CSV stay as they are.
+    assert sum(line.startswith('motion ') for line in captured.out.splitlines()) > 0
+    assert open(tiny['output']).read().count('\n') > 1
+
+
+def test_all_nan_odometry_is_an_error(node_module, monkeypatch, tiny, tmp_path, capsys):
+    tiny['bag'] = _tiny_bag(str(tmp_path / 'nan.bag'), odometry_value=math.nan)
+    assert _run(node_module, monkeypatch, tiny) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith('error: no usable odometry in %s (40 /odom '
+                                               'messages' % tiny['bag'])
+
+
+def test_bag_without_usable_event_is_an_error(node_module, monkeypatch, tiny, tmp_path, capsys):
+    tiny['bag'] = _tiny_bag(str(tmp_path / 'nothing.bag'), odometry_value=math.nan,
+                            detections=())
+    assert _run(node_module, monkeypatch, tiny) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith('error: no usable event in %s' % tiny['bag'])
+
+
+@pytest.mark.parametrize('rate, message', [
+    (-1, 'error: rate must be >= 0 (0 = as fast as possible), got -1'),
+    ('fast', "error: parameter rate must be a finite number, got 'fast'"),
+])
+def test_bad_rate_is_one_error_line(node_module, monkeypatch, tiny, capsys, rate, message):
+    assert _run(node_module, monkeypatch, dict(tiny, rate=rate)) == 2
+    assert capsys.readouterr().err.splitlines() == [message]
+
+
+def test_non_string_topic_is_one_error_line(node_module, monkeypatch, tiny, capsys):
+    assert _run(node_module, monkeypatch, dict(tiny, odom_topic=5)) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: the odometry topic (odom_topic) must be a topic name such as /odom, got 5']
+
+
+def test_rviz_without_display_is_said_at_once(node_module, monkeypatch, tiny, capsys):
+    def must_not_wait(*args, **kwargs):
+        raise AssertionError('waited for rviz without a display')
+    monkeypatch.setattr(node_module, 'wait_while_running', must_not_wait)
+    assert _run(node_module, monkeypatch, dict(tiny, linger=True, watch_node='rviz')) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1] == ('# warning: rviz:=true but DISPLAY is not set, so rviz cannot open; the '
+                      'node ends with the bag')
+    assert out[2].startswith('# read tiny.bag')
+
+
+def test_lingers_while_rviz_runs(node_module, monkeypatch, tiny, capsys):
+    from lab4.nodes import watch
+    calls = []
+
+    def rviz_up_then_gone(name, grace, since):
+        replies = iter((True, True, False))
+        calls.append((name, grace))
+        return watch.wait_while_running(name, grace, since, period=0.0,
+                                             answers=lambda n: next(replies))
+    monkeypatch.setattr(node_module, 'wait_while_running', rviz_up_then_gone)
+    assert _run(node_module, monkeypatch, dict(tiny, linger=True, watch_node='rviz',
+                                               watch_grace=30.0), display=':0') == 0
+    assert calls == [('/rviz', 30.0)]
+    out = capsys.readouterr().out.splitlines()
+    assert out[-2:] == ['# done; still publishing while rviz (/rviz) runs (close rviz or Ctrl-C '
+                        'to quit)', '# rviz (/rviz) is not running; exiting']
+
+
+def test_linger_without_a_watched_node_spins_until_shutdown(node_module, monkeypatch, tiny,
+                                                             capsys):
+    spun = []
+    monkeypatch.setattr(rospy, 'spin', lambda: spun.append(True))
+    assert _run(node_module, monkeypatch, dict(tiny, linger=True)) == 0
+    assert spun == [True]
+    assert capsys.readouterr().out.splitlines()[-1] == ('# done; still publishing for rviz '
+                                                        '(Ctrl-C to quit)')
+

@@ -1,0 +1,30 @@
+"""src/lab4/nodes/sim_benchmark.py: the command line (the figures themselves are a benchmark)."""
+import pytest
+
+from lab4.nodes.sim_benchmark import main
+
+
+@pytest.mark.parametrize('argv, message', [
+    (['--seconds', '-5'], "argument --seconds: must be a finite number > 0, not '-5'"),
+    (['--seconds', 'nan'], "argument --seconds: must be a finite number > 0, not 'nan'"),
+    (['--node-seconds', '0'], "argument --node-seconds: must be a finite number > 0, not '0'"),
+    (['--seconds', '0.01'], 'argument --seconds: must be at least one 0.032 s step, not 0.01'),
+    (['--world', 'nowhere'], "unknown world 'nowhere'"),
+])
+def test_bad_input_is_one_error_line(argv, message, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv + ['--no-node'])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith('error: ') and message in err[0]
+
+
+def test_a_start_that_cannot_be_used_is_one_error_line(tmp_path, capsys):
+    world = tmp_path / 'onwall.xml'
+    world.write_text('<world><wall x1="0" y1="0" x2="2" y2="0"/><wall x1="0" y1="1" x2="2" y2="1"/>'
+                     '<startPositions><pos x="1" y="0.05" theta="0"/></startPositions></world>')
+    with pytest.raises(SystemExit) as exit_info:
+        main(['--world', str(world), '--seconds', '1', '--no-node'])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: onwall.xml: start (1, 0.05) overlaps wall #1 (0, 0)-(2, 0) (the robot is a disc of radius 0.12 m)']

@@ -1,0 +1,135 @@
+import math
+
+import pytest
+
+from lab4.maze.sim_robot import SimRobot
+from lab4.maze.simulation import MazeSimulation
+from lab4.maze.world import Wall, World, load_world
+from lab4.tasks.log import TaskReport
+from lab4.tasks.task1 import (LOG_COLUMNS, Task1Controller, Task1Settings, format_entry,
+                              landmark_names, log_row)
+
+
+@pytest.fixture(scope='module')
+def task1():
+    return load_world('task1')
+
+
+class Collect(TaskReport):
+    def __init__(self):
+        self.lines, self.entries, self.finished = [], [], None
+
+    def line(self, text):
+        self.lines.append(text)
+
+    def entry(self, entry):
+        self.entries.append(entry)
+
+    def finish(self, result):
+        self.finished = result
+
+
+def run(world, cell, noise='default', seed=0, robot_type=SimRobot, settings=Task1Settings()):
+    x, y = world.cell_center(cell)
+    robot = robot_type(MazeSimulation(world, (x, y, math.pi / 2), seed=seed, noise=noise, max_time=600))
+    report = Collect()
+    return Task1Controller(robot, world, report, settings).run(), report
+
+
+@pytest.mark.parametrize('cell', [2, 13])
+def test_full_run_covers_every_cell_correctly(task1, cell):
+    result, report = run(task1, cell)
+    assert result.finished and result.reason == ''
+    assert sorted(result.visited) == list(range(1, 26))
+    assert result.covered_cells == 25
+    assert result.collisions == 0
+    assert all(e.best_cells == [e.gps_cell] for e in result.entries)
+    assert result.entries[0].best_cell == cell
+    assert result.revisits == (1 if cell % 2 == 0 else 0)       # odd-coloured starts need one
+    assert report.entries == result.entries and report.finished is result
+    assert report.lines[-1] == result.final_line()
+    assert report.lines[-1].startswith('TASK 1 FINISHED: 25/25 cells, 0 collisions')
+
+
+def test_noisy_run_with_lidar_distances(task1):
+    result, _ = run(task1, 7, noise='noisy', seed=3, settings=Task1Settings(distance_source='lidar'))
+    assert result.finished and result.covered_cells == 25 and result.collisions == 0
+    assert all(e.best_cells == [e.gps_cell] for e in result.entries)
+
+
+def test_gps_is_never_used_for_control(task1, lying_gps):
+    honest, _ = run(task1, 19)
+    lied, _ = run(task1, 19, robot_type=lying_gps)
+    assert [e.best_cell for e in lied.entries] == [e.best_cell for e in honest.entries]
+    assert lied.sim_time == honest.sim_time
+    assert lied.covered_cells == 0      # the reported GPS cell is outside the arena every time
+
+
+def test_entry_print_and_log_row(task1):
+    result, report = run(task1, 13)
+    first = result.entries[0]
+    lines = format_entry(task1, first, landmark_names(task1))
+    assert lines[0].startswith('--- entry 1,')
+    assert lines[1] == 'measured: yellow 3.536 m, red 3.536 m, green 3.536 m, blue 3.536 m'
+    grid = lines[3:8]
+    assert [g.split()[0] for g in grid] == ['1-5', '6-10', '11-15', '16-20', '21-25']
+    assert [float(v) for v in grid[2].split()[1:]] == pytest.approx(first.probabilities[10:15], abs=6e-5)
+    assert lines[8].startswith('best cell 13 at (0.00, 0.00)') and lines[8].endswith('correct')
+    assert lines[9] == 'visited 1/25: 13'
+    row = log_row(first)
+    assert set(row) == set(LOG_COLUMNS)
+    assert row['best_cell'] == 13 and row['correct'] is True
+    assert row['probability'] == pytest.approx(first.probabilities.max())
+    assert report.lines[:len(lines)] == lines
+
+
+def test_world_without_landmarks_is_refused():
+    world = load_world('task2')
+    robot = SimRobot(MazeSimulation(world, world.start(0)))
+    with pytest.raises(ValueError, match='no landmarks'):
+        Task1Controller(robot, world)
+
+
+@pytest.mark.parametrize('settings', [Task1Settings(distance_source='sonar'), Task1Settings(sigma=0.0),
+                                      Task1Settings(max_entries_factor=0)])
+def test_bad_settings_are_refused(task1, settings):
+    robot = SimRobot(MazeSimulation(task1, task1.start(0)))
+    with pytest.raises(ValueError):
+        Task1Controller(robot, task1, settings=settings)
+
+
+def test_other_grid_size():
+    walls = [Wall(-3.5, -1.5, 3.5, -1.5, 0.012), Wall(3.5, -1.5, 3.5, 1.5, 0.012),
+             Wall(3.5, 1.5, -3.5, 1.5, 0.012), Wall(-3.5, 1.5, -3.5, -1.5, 0.012)]
+    base = load_world('task1')
+    marks = [m._replace(x=math.copysign(3.5, m.x), y=math.copysign(1.5, m.y)) for m in base.landmarks]
+    world = World(walls, marks, name='7x3')
+    result, _ = run(world, 11)
+    assert result.finished and sorted(result.visited) == list(range(1, 22))
+    assert result.collisions == 0 and all(e.best_cells == [e.gps_cell] for e in result.entries)
+
+
+class SwappedColoursAtFirst(SimRobot):
+    """Recognitions with red and yellow swapped during the first scan: a wrong first estimate."""
+
+    def get_recognition_objects(self):
+        objects = super(SwappedColoursAtFirst, self).get_recognition_objects()
+        if self.get_time() > 1.2:
+            return objects
+        swap = {(1.0, 0.0, 0.0): (1.0, 1.0, 0.0), (1.0, 1.0, 0.0): (1.0, 0.0, 0.0)}
+        return [o._replace(colors=swap.get(tuple(o.colors), o.colors)) for o in objects]
+
+
+def test_a_wrong_estimate_is_replanned_from_without_collisions(task1):
+    result, _ = run(task1, 2, robot_type=SwappedColoursAtFirst)
+    first, second = result.entries[:2]
+    assert first.best_cell == 4 and first.gps_cell == 2        # the mirror image of cell 2
+    # ... and the run says so: the log row, the console and the count.
+    assert log_row(first)['correct'] is False
+    assert format_entry(task1, first, landmark_names(task1))[-2].endswith('WRONG')
+    assert result.correct_entries == len(result.entries) - 1
+    assert second.best_cells == [second.gps_cell]              # measured right again from then on
+    assert all(e.best_cells == [e.gps_cell] for e in result.entries[1:])
+    assert result.finished and result.collisions == 0
+    # Cell 4 counts as visited by that first estimate and is never entered: only it is missed.
+    assert result.covered_cells == 24 and 4 not in [e.gps_cell for e in result.entries]
