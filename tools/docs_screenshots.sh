@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Remake the README's two rviz pictures (docs/images/localize_rviz.png, maze_rviz.png), headless:
+# each launch file runs with rviz on a private Xvfb display and master port, the screen is grabbed
+# with ImageMagick's import and scaled to 800 px wide. Usage: tools/docs_screenshots.sh [WS]
+# (sources WS/devel/setup.bash; localize.launch uses $LAB4_DATA_DIR/lab4.bag when it exists).
+set -uo pipefail
+. "$(dirname "$0")/workspace.sh"
+set +u; . "$ws/devel/setup.bash"; set -u
+data=${LAB4_DATA_DIR:-$pkg_dir/../shared/data}
+out=$pkg_dir/docs/images
+mkdir -p "$out"
+tmp=$(mktemp -d /tmp/lab4_docs_shots_XXXX)
+exec 3>"$tmp/xvfb.display"
+Xvfb -displayfd 3 -noreset -screen 0 1200x800x24 -nolisten tcp 2>"$tmp/xvfb.log" &
+xvfb=$!
+sleep 2
+export DISPLAY=:$(head -1 "$tmp/xvfb.display") LIBGL_ALWAYS_SOFTWARE=1
+# ROS_HOME: the runs' logs and the Task 1 log stay out of ~/.ros.
+export ROS_HOME=$tmp ROS_MASTER_URI=http://localhost:$((20000 + RANDOM % 10000))
+launch_pid=
+
+finish() {
+  [ -n "$launch_pid" ] && kill -INT "$launch_pid" 2>/dev/null && wait "$launch_pid"
+  kill "$xvfb" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap finish EXIT
+
+# shot NAME SECONDS roslaunch-args...: start the launch, wait, grab, stop it.
+shot() {
+  local name=$1 wait=$2
+  shift 2
+  roslaunch -p "${ROS_MASTER_URI##*:}" lab4 "$@" >"$tmp/$name.log" 2>&1 &
+  launch_pid=$!
+  sleep "$wait"
+  import -window root "png24:$tmp/$name.png"
+  convert "$tmp/$name.png" -resize 800x "png24:$out/$name.png"
+  kill -INT "$launch_pid" 2>/dev/null
+  wait "$launch_pid"
+  launch_pid=
+  echo "$out/$name.png: $(identify -format '%wx%h' "$out/$name.png"), $(stat -c %s "$out/$name.png") bytes"
+}
+
+bag=()
+[ -f "$data/lab4.bag" ] && bag=(bag:="$data/lab4.bag" tags:="$data/tag_groundtruth.csv")
+shot localize_rviz 40 localize.launch "${bag[@]}" output:="$tmp/run.csv" rviz:=true
+# rviz:=auto (DISPLAY is set): maze.launch does not start rviz for rviz:=true.
+shot maze_rviz 40 maze.launch task:=1 start:=cell:13 rate:=1
