@@ -1,4 +1,4 @@
-# grid_localization parameters (README "Grid localization"). Loaded by launch/localize.launch
+# grid_localization parameters (docs/localization.md). Loaded by launch/localize.launch
 # into the node's private namespace; `rosrun lab4 benchmark` reads the same file.
 # Angles are in degrees here; the node converts them.
 
@@ -56,7 +56,7 @@ wait_for_subscribers: 0
 # bag while rviz runs; rviz gets this many seconds from the node's start to come up.
 watch_grace: 30.0
 
-# rviz display (README "Watching it in rviz / plots"). Throttles, in seconds of bag time (a
+# rviz display (docs/localization.md "rviz display"). Throttles, in seconds of bag time (a
 # real-time replay) and of wall time (a flat-out run): the pose, tf and detection rays at most
 # every display_period / display_wall_period, the belief grid and both paths every heavy_period /
 # heavy_wall_period. A path keeps a pose every path_spacing metres; rays vanish ray_hold seconds

@@ -1,5 +1,5 @@
 <launch>
-  <!-- Grid localization on a recorded bag (README "Grid localization"). -->
+  <!-- Grid localization on a recorded bag (docs/localization.md). -->
   <arg name="bag" default="$(find lab4)/data/lab4.bag"/>
   <arg name="tags" default="$(find lab4)/data/tag_groundtruth.csv"/>
   <arg name="output" default="$(env HOME)/.ros/lab4_trajectory.csv"/>
@@ -36,7 +36,7 @@
     <param name="fallback_tags" value="$(find lab4)/data/synthetic_tags.csv"/>
   </node>
 
-  <!-- rviz with the shipped view (README "Watching it in rviz / plots"). Not required: without a
+  <!-- rviz with the shipped view (docs/localization.md "rviz display"). Not required: without a
        usable display rviz exits and the run goes on. Its name is the node's watch_node. -->
   <node if="$(arg show_rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find lab4)/config/localize.rviz"/>

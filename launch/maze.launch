@@ -1,6 +1,6 @@
 <launch>
   <!-- The FAIRIS maze simulator, optionally with a Task 1 or Task 2 controller and rviz.
-       Parameters: config/maze.yaml; README section "Maze simulator". -->
+       Parameters: config/maze.yaml; docs/maze-simulator.md. -->
   <arg name="world" default="" doc="package world (task1, task2) or FAIRIS .xml path; empty: task2 for task:=2, else task1"/>
   <arg name="start" default="random" doc="random | cell:N | index:N (0-based into the world's start list)"/>
   <arg name="task" default="none" doc="none | 1 | 2"/>

@@ -14,7 +14,7 @@ from lab4.localization.trajectory_score import TRUTH_COLUMNS, pose_at, read_colu
 
 SHIPPED_BAG = os.path.join(sb.DATA_DIR, 'synthetic.bag')
 SHIPPED_TRUTH = os.path.join(sb.DATA_DIR, 'synthetic_truth.csv')
-# The command that made the shipped files (README, "Synthetic bag and scoring").
+# The command that made the shipped files (docs/tools.md, "Synthetic bag and scoring").
 SHIPPED_SEED = 4
 
 

@@ -123,7 +123,7 @@ class GridFilter(object):
             return None
         started = time.perf_counter()
         # Turning is applied with every flush, even a small one: the heading's spread then grows
-        # while driving too, so measurements can pull a drifting heading back (README).
+        # while driving too, so measurements can pull a drifting heading back (docs/localization.md).
         if distance:
             self.belief = self.motion.translate(self.belief, dx, dy)
         self.belief = self.motion.rotate(self.belief, dtheta, distance)

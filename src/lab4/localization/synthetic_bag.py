@@ -5,7 +5,7 @@ module drives a unicycle robot through a tag map, and writes what lab4.bag's rob
 recorded: `/odom` (nav_msgs/Odometry, odom frame = start pose, scale and heading drift plus noise)
 and `/tag_detections` (apriltags_ros/AprilTagDetectionArray in the camera optical frame, only for
 tags in the camera's field of view and range, with noise, misses and lab4.bag's latency), plus the
-true world trajectory at the odometry stamps. Defaults are lab4.bag's measured figures (README).
+true world trajectory at the odometry stamps. Defaults are lab4.bag's measured figures (docs/tools.md).
 Every random draw comes from the seed and every stamp is computed, so a seed gives the same bytes.
 """
 import argparse

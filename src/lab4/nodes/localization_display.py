@@ -72,7 +72,7 @@ class Throttle(object):
 
 
 class LocalizationDisplay(object):
-    """Publishes the filter's state for rviz; see README "Watching it in rviz / plots"."""
+    """Publishes the filter's state for rviz; see docs/localization.md "rviz display"."""
 
     def __init__(self, grid, tags, params):
         """`params`: the node's parameters (config/localize.yaml under the launch file's), which
@@ -122,7 +122,7 @@ class LocalizationDisplay(object):
         self.tag_pub.publish(MarkerArray(markers))
 
     def update(self, stamp, estimate, odom_world, odom_raw, belief_xy, detections):
-        """Publish one filter step (see the contract in README "Watching it in rviz / plots").
+        """Publish one filter step (see the contract in docs/localization.md "rviz display").
 
         `belief_xy` returns the belief summed over heading; it is called only when the heat map
         is published, not on every step."""

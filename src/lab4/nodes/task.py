@@ -1,4 +1,4 @@
-"""ROS wiring shared by the maze task nodes (task1_node, task2_node).
+"""ROS wiring shared by the maze task nodes (lab4.nodes.task1, lab4.nodes.task2).
 
 A task node runs its controller (lab4.tasks.task1 or lab4.tasks.task2) over RosRobot in the world `~world`,
 prints every line on the console, writes the run log CSV as it goes (~log_csv), publishes cell
