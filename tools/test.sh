@@ -9,6 +9,11 @@ if [ ! -f "$ws/devel/setup.bash" ]; then
 fi
 set +u; . "$ws/devel/setup.bash"; set -u
 export LAB4_DATA_DIR=${LAB4_DATA_DIR:-$pkg_dir/../shared/data}
+# ROS nodes advertise themselves by host name; where that name does not resolve (a bare container
+# or chroot), every rostest would fail to reach its own node.
+if [ -z "${ROS_HOSTNAME:-}${ROS_IP:-}" ] && ! getent hosts "$(hostname)" >/dev/null; then
+  export ROS_HOSTNAME=localhost
+fi
 results=$ws/build/test_results
 rm -rf "$results"
 mkdir -p "$results/pytest"
