@@ -20,6 +20,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from lab4.common.pose2d import between, compose, wrap
+from lab4.localization.belief_scale import log_levels
 from lab4.localization.settings import number
 from lab4.localization.trajectory_plot import plot_run_files
 from lab4.localization.trajectory_score import ScoreError
@@ -34,18 +35,9 @@ RAY_COLOUR = ColorRGBA(0.0, 0.9, 0.2, 1.0)
 
 
 def belief_to_occupancy(belief_xy, decades):
-    """int8 cell values 0..98 on a log scale: the most likely cell 98, `decades` below it 0.
-
-    A linear scale would show only the peak; the log scale keeps the spread of a belief visible.
-    The result is row-major with rows along y, as OccupancyGrid wants.
-    """
-    belief = np.asarray(belief_xy, dtype=float)
-    top = belief.max()
-    if not top > 0:
-        return np.zeros(belief.T.shape, dtype=np.int8)
-    with np.errstate(divide='ignore'):
-        level = 1.0 + np.log10(belief / top) / decades
-    return np.ceil(np.clip(level, 0.0, 1.0) * BELIEF_TOP).astype(np.int8).T
+    """int8 cell values 0..98 on a log scale (lab4.localization.belief_scale): the most likely cell
+    98, `decades` below it 0. Row-major with rows along y, as OccupancyGrid wants."""
+    return np.ceil(log_levels(belief_xy, decades) * BELIEF_TOP).astype(np.int8).T
 
 
 def map_to_odom(estimate, odom_raw):

@@ -4,8 +4,7 @@ The wiring is lab4.nodes.task's. Every cell entry is published with label "task1
 figure at the end (~plot_png) is the estimated-versus-GPS plot.
 """
 from lab4.nodes import task
-from lab4.tasks.log import plot_positions
-from lab4.tasks.task1 import LOG_COLUMNS, Task1Controller, Task1Settings, is_correct, log_row
+from lab4.tasks.task1 import LOG_COLUMNS, Task1Controller, Task1Settings, log_row, plot_run
 
 
 class Task1Node(task.TaskNode):
@@ -18,10 +17,7 @@ class Task1Node(task.TaskNode):
         self.publish('task1', e.probabilities, e.best_cells, e.estimate, e.gps, sorted(e.visited), e.sim_time)
 
     def plot(self):
-        entries = self.controller.entries
-        plot_positions(self.plot_path, self.world, [e.estimate for e in entries],
-                       [e.gps for e in entries], [is_correct(e) for e in entries],
-                       'Task 1, %s: estimated vs GPS' % self.world.name)
+        plot_run(self.world, self.controller.entries, self.plot_path)
         return 'plot: %s' % self.plot_path
 
 

@@ -39,12 +39,16 @@ def register(name, task):
     TASKS[str(name)] = task
 
 
-def _run_task1(robot, world):
-    result = Task1Controller(robot, world).run()
+def task1_row(world, result):
+    """The batch row of one Task 1 run (without start_cell), from its Task1Result."""
     return {'cells_covered': result.covered_cells, 'cells_total': result.cells_total,
             'entries': len(result.entries), 'correct_entries': result.correct_entries,
             'collisions': result.collisions, 'revisits': result.revisits,
             'sim_time_s': round(result.sim_time, 3)}
+
+
+def _run_task1(robot, world):
+    return task1_row(world, Task1Controller(robot, world).run())
 
 
 def _task1_totals(rows):

@@ -18,7 +18,7 @@ from lab4.tasks.cell_filter import best_cells
 from lab4.tasks.coverage_planner import direction_between, plan_coverage
 from lab4.tasks.landmark_model import DEFAULT_SIGMA, cell_landmark_distances, cell_probabilities
 from lab4.tasks.landmark_sensing import SOURCES, rotation_to_see, spin_scan
-from lab4.tasks.log import TaskReport, format_cell_grid
+from lab4.tasks.log import TaskReport, format_cell_grid, plot_positions
 from lab4.tasks.navigation import HEADINGS, CellNavigator, SimulationEnded, angle_diff
 
 Task1Settings = namedtuple('Task1Settings', 'sigma distance_source max_entries_factor')
@@ -94,6 +94,12 @@ def format_entry(world, entry, landmark_names):
     lines.append('visited %d/%d: %s' % (len(entry.visited), world.n_cells,
                                          ' '.join(map(str, sorted(entry.visited)))))
     return lines
+
+
+def plot_run(world, entries, positions_png):
+    """The run's figure: estimated (best cell centre) versus GPS positions."""
+    plot_positions(positions_png, world, [e.estimate for e in entries], [e.gps for e in entries],
+                   [is_correct(e) for e in entries], 'Task 1, %s: estimated vs GPS' % world.name)
 
 
 def landmark_names(world):
