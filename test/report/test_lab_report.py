@@ -48,7 +48,7 @@ def test_unwritable_folder(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(['--task', '2', '--starts', 'cell:3', '--out', str(blocker)])
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith('error: cannot make the report folder %s' % blocker)
+    assert err == ['error: cannot make the report folder %s: it is a file' % blocker]
 
 
 def test_task1_report_figure(tmp_path, capsys):

@@ -28,6 +28,7 @@ def test_parse_starts():
     assert len(set(n for n, _ in drawn)) == 4
     assert drawn == parse_starts(world, 'random:4', 7)      # the seed decides
     assert drawn != parse_starts(world, 'random:4', 8)
+    assert [n for n, _ in parse_starts(world, 'all', 0)] == list(range(1, 26))
 
 
 @pytest.mark.parametrize('text,message', [

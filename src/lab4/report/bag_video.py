@@ -10,6 +10,7 @@ node's console lines of the last steps (lab4.localization.console).
 """
 import math
 import os
+import time
 
 import numpy as np
 
@@ -73,24 +74,28 @@ class BagJob(object):
         residuals = Residuals(self.tags)
         done, fed = 0, 0
         total, every = len(self.frame_times), max(len(self.frame_times) // 10, 1)
-        for k, time in enumerate(self.frame_times):
-            until = int(np.searchsorted(self.stamps, time, side='right'))
-            for step in self.filter.run(self.stream.events[fed:until]):
+        filtering = 0.0
+        for k, stamp in enumerate(np.append(self.frame_times, np.inf)):
+            # The last pass takes the events after the last frame (less than a frame's worth).
+            until = int(np.searchsorted(self.stamps, stamp, side='right'))
+            started = time.perf_counter()
+            steps = list(self.filter.run(self.stream.events[fed:until]))
+            filtering += time.perf_counter() - started
+            for step in steps:
                 residuals.add(step)
                 self.view.step(step)
             fed = until
-            video.write(self.view.frame(time, self.filter))
+            if k == total:
+                break
+            video.write(self.view.frame(stamp, self.filter))
             if progress and (k + 1) % every == 0:
                 progress(k + 1, total)
-        # Events stamped after the last frame time (at most one frame interval's worth).
-        for step in self.filter.run(self.stream.events[fed:]):
-            residuals.add(step)
-            self.view.step(step)
         problem = problem_line(self.stream, self.filter.counts, self.filter.unknown_ids, self.tags_path)
         if problem:
             raise BagError(problem)
-        summary = summary_line(self.filter.counts, residuals.summary(), 0.0)
-        video.write(self.view.final_card(summary.split('; wall')[0]), int(round(FINAL_SECONDS * fps)))
+        # The node's summary line; its wall time is the filter's own (the render's is printed).
+        summary = summary_line(self.filter.counts, residuals.summary(), filtering)
+        video.write(self.view.final_card(summary), int(round(FINAL_SECONDS * fps)))
 
 
 class BagVideo(object):

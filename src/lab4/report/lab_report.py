@@ -114,12 +114,19 @@ def write_csv(path, columns, rows):
         raise TaskLogError('cannot write %s: %s' % (path, err.strerror or err))
 
 
-def write_report(folder, plan, runs, command):
-    """Write the page, figures and CSVs of `runs` into `folder`; (the page's path, Discrepancy)."""
+def make_folder(folder):
+    """The report folder, made if need be; TaskLogError with one line when it cannot be."""
+    if os.path.exists(folder) and not os.path.isdir(folder):
+        raise TaskLogError('cannot make the report folder %s: it is a file' % folder)
     try:
         os.makedirs(folder, exist_ok=True)
     except OSError as err:
         raise TaskLogError('cannot make the report folder %s: %s' % (folder, err.strerror or err))
+
+
+def write_report(folder, plan, runs, command):
+    """Write the page, figures and CSVs of `runs` into `folder` (made by make_folder); (the
+    page's path, Discrepancy)."""
     kind, world = plan.kind, plan.world
     task = BATCH_TASKS[kind.number]
     errors = entry_errors(kind, world, runs)
@@ -158,15 +165,16 @@ def write_report(folder, plan, runs, command):
 
 
 def main(argv=None):
-    parser = Parser(prog='report', description=__doc__.split('\n')[0].strip('`'))
+    parser = Parser(prog='report', description=__doc__.split('\n')[0].replace('`', ''))
     parser.add_argument('--task', required=True, help='maze task 1 or 2')
     add_arguments(parser)
     parser.add_argument('--out', help='the report folder (default: task<N>_report here)')
     args = parser.parse_args(argv)
     try:
         plan = plan_runs(args.task, args.world, args.starts, args.seed, args.noise)
-        runs = record_runs(plan, lambda text: print(text, file=sys.stderr, flush=True))
         folder = args.out or 'task%s_report' % args.task
+        make_folder(folder)
+        runs = record_runs(plan, lambda text: print(text, file=sys.stderr, flush=True))
         command = 'rosrun lab4 report ' + ' '.join(sys.argv[1:] if argv is None else argv)
         page, stats = write_report(folder, plan, runs, command)
     except (MazeError, TaskLogError) as err:

@@ -38,7 +38,7 @@ def say(text):
 
 
 def build_parser():
-    parser = Parser(prog='record_video', description=__doc__.split('\n')[0].strip('`'))
+    parser = Parser(prog='record_video', description=__doc__.split('\n')[0].replace('`', ''))
     mode = parser.add_mutually_exclusive_group(required=True)
     mode.add_argument('--task', help='maze task 1 or 2')
     mode.add_argument('--bag', nargs='?', const=DEFAULT_BAG,

@@ -107,10 +107,13 @@ class CapturedReport(TaskReport):
 
 def parse_starts(world, text, seed):
     """[(number, pose)] from --starts: 'cell:N,cell:M,..', 'index:N,..' (0-based, as maze.launch's
-    start:=index:N), a mix of those, or 'random:K' (K different starts of the world's list, drawn
-    with `seed`). MazeError with one line when a start is unknown or unusable."""
+    start:=index:N), a mix of those, 'random:K' (K different starts of the world's list, drawn
+    with `seed`) or 'all' (the list). MazeError with one line when a start is unknown or unusable."""
     text = str(text).strip()
-    if text.startswith('random:'):
+    if text == 'all':
+        world.require_starts()
+        specs = ['index:%d' % i for i in range(len(world.starts))]
+    elif text.startswith('random:'):
         count = text[len('random:'):].strip()
         world.require_starts()
         if not count.isdigit() or not 1 <= int(count) <= len(world.starts):
@@ -121,7 +124,7 @@ def parse_starts(world, text, seed):
     else:
         specs = [s.strip() for s in text.split(',') if s.strip()]
         if not specs:
-            raise MazeError('--starts must be cell:N,.., index:N,.. or random:K, not %r' % text)
+            raise MazeError('--starts must be cell:N,.., index:N,.., random:K or all, not %r' % text)
     starts = []
     for spec in specs:
         pose = resolve_start(world, spec, np.random.default_rng(seed))
@@ -150,7 +153,7 @@ def add_arguments(parser):
     """The command-line flags that choose the runs (besides --task)."""
     parser.add_argument('--world', help='package world name or FAIRIS .xml (default: the task\'s)')
     parser.add_argument('--starts', default='random:2',
-                        help='cell:N,.. or index:N,.. (0-based) or random:K (default random:2)')
+                        help='cell:N,.. or index:N,.. (0-based), random:K or all (default random:2)')
     parser.add_argument('--seed', type=non_negative_int, default=0,
                         help='base seed (start number N runs with seed + N, as task_batch)')
     parser.add_argument('--noise', default='default',

@@ -68,6 +68,8 @@ class VideoFile(object):
         self.frames = 0
         ext = os.path.splitext(path)[1].lower()
         folder = os.path.dirname(self.path)
+        if os.path.exists(folder) and not os.path.isdir(folder):
+            raise VideoError('cannot write %s: %s is a file, not a folder' % (path, folder))
         try:
             os.makedirs(folder, exist_ok=True)
             handle, self.temporary = tempfile.mkstemp(
