@@ -33,6 +33,9 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- rosrun lab4 record_video: MP4 (H.264) through ffmpeg; without it, a GIF with Pillow. -->
+  <exec_depend>ffmpeg</exec_depend>
+  <exec_depend>python3-pil</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosnode</test_depend>

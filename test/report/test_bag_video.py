@@ -1,7 +1,6 @@
 import math
 import os
 
-import numpy as np
 import pytest
 
 from lab4.common.paths import package_path

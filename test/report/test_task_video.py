@@ -5,7 +5,7 @@ import pytest
 from lab4.report.console_panel import render_panel
 from lab4.report.record_video import main
 from lab4.report.task_recording import TRACE_COLUMNS, plan_runs, record_runs
-from lab4.report.task_video import PANEL_MIN_FONT, TaskVideo, entry_at, timeline
+from lab4.report.task_video import PANEL_MIN_FONT, FrameSpec, TaskVideo, entry_at, timeline
 from video_probe import decode, probe
 
 SIZE, FPS, SPEED = (640, 360), 4.0, 8.0
@@ -84,3 +84,23 @@ def test_frame_draws_the_robot_at_its_true_pose(produced):
         px, py = video.maze.ax.transData.transform(behind)
         colour = frames[k, int(round(SIZE[1] - py)), int(round(px))].astype(int)
         assert np.abs(colour - (0x36, 0x4f, 0xc7)).max() < 40, (k, colour)
+
+
+def test_collisions_are_marked_where_they_were_counted():
+    plan = plan_runs('2', 'task2', 'cell:13', 0, 'default')
+    run = record_runs(plan)[0]
+    assert run.result.collisions == 0
+    trace = run.trace.copy()
+    t, x, y, count = (TRACE_COLUMNS.index(c) for c in ('time', 'x', 'y', 'collisions'))
+    trace[200:, count] += 1             # as if a contact was counted at step 200
+    video = TaskVideo(SIZE, plan.kind, plan.world, [run._replace(trace=trace)], 'noise default', 1.0, 10.0)
+    px, py = video.maze.ax.transData.transform(trace[200, [x, y]])
+    where = int(round(SIZE[1] - py)), int(round(px))
+
+    def colour(time):
+        frame = np.asarray(video.frame(FrameSpec('run', 0, time)))
+        return frame[where[0], where[1], :3].astype(int)
+
+    red = np.array([0xe0, 0x31, 0x31])
+    assert np.abs(colour(trace[199, t]) - red).max() > 60
+    assert np.abs(colour(trace[-1, t]) - red).max() < 30

@@ -32,6 +32,9 @@ TITLE_SECONDS = 3.0
 FINAL_SECONDS = 6.0
 CONSOLE_LINES = 4       # step lines under the column header
 INPUT_ERRORS = (BagError, TagMapError, GridError, SettingsError, ValueError)
+# As localize.launch: the package's data/ files, and its synthetic bag when lab4.bag is not there.
+DEFAULT_BAG, DEFAULT_TAGS = package_path('data', 'lab4.bag'), package_path('data', 'tag_groundtruth.csv')
+FALLBACK_BAG, FALLBACK_TAGS = package_path('data', 'synthetic.bag'), package_path('data', 'synthetic_tags.csv')
 
 
 class BagJob(object):
@@ -41,11 +44,7 @@ class BagJob(object):
 
     def __init__(self, bag, tags, initial_pose, say):
         self.params = load_defaults()
-        self.say = say
-        bag, tags, note = choose_inputs(bag, tags, package_path('data', 'lab4.bag'),
-                                        package_path('data', 'tag_groundtruth.csv'),
-                                        package_path('data', 'synthetic.bag'),
-                                        package_path('data', 'synthetic_tags.csv'))
+        bag, tags, note = choose_inputs(bag, tags, DEFAULT_BAG, DEFAULT_TAGS, FALLBACK_BAG, FALLBACK_TAGS)
         if note:
             say(note)
         self.bag, self.tags_path, self.initial_pose = bag, tags, initial_pose
@@ -60,6 +59,7 @@ class BagJob(object):
         self.default_stem = os.path.splitext(os.path.basename(bag))[0] + '_video'
 
     def prepare(self, size, speed, fps):
+        """Lay out the video; a few words on what it holds."""
         self.view = BagVideo(size, self, speed)
         self.stamps = np.array([e.stamp for e in self.stream.events])
         self.t0 = float(self.stamps[0])

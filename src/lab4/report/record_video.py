@@ -1,6 +1,6 @@
 """`rosrun lab4 record_video`: maze task runs, or the grid filter over a bag, as one video.
 
-    rosrun lab4 record_video --task 1|2 [--world NAME|XML] [--starts cell:3,cell:17|index:N,..|random:K]
+    rosrun lab4 record_video --task 1|2 [--world NAME|XML] [--starts cell:3,cell:17|index:N,..|random:K|all]
                              [--seed N] [--noise default|noisy] [--out FILE.mp4|.gif] [--speed S]
                              [--fps F] [--size WxH]
     rosrun lab4 record_video --bag [BAG] [--tags CSV] [--initial-pose known|unknown]
@@ -19,16 +19,12 @@ import sys
 import time
 
 from lab4.common.command_line import Parser, positive_float
-from lab4.common.paths import package_path
 from lab4.maze.world import MazeError
-from lab4.report.bag_video import BagJob
-from lab4.report.cards import count
-from lab4.report.task_recording import add_arguments, plan_runs, record_runs
-from lab4.report.task_video import TaskVideo, timeline
+from lab4.report.bag_video import DEFAULT_BAG, DEFAULT_TAGS, BagJob
+from lab4.report.task_recording import add_arguments
+from lab4.report.task_video import TaskJob
 from lab4.report.video_file import VideoError, VideoFile, choose_output, ffmpeg_path, parse_size
 
-DEFAULT_BAG = package_path('data', 'lab4.bag')
-DEFAULT_TAGS = package_path('data', 'tag_groundtruth.csv')
 MAX_FPS = 60.0
 TASK_FLAGS, BAG_FLAGS = ('world', 'starts', 'seed', 'noise'), ('tags', 'initial_pose')
 
@@ -69,7 +65,7 @@ def main(argv=None):
         size = parse_size(args.size)
         ffmpeg = ffmpeg_path()
         if args.task is not None:
-            job = TaskJob(args)
+            job = TaskJob(args.task, args.world, args.starts, args.seed, args.noise, say)
         else:
             job = BagJob(args.bag, args.tags, args.initial_pose, say)
         out, note = choose_output(args.out, job.default_stem, ffmpeg)
@@ -107,24 +103,3 @@ def render(parser, job, video, size, args):
              size_bytes / 1e6, wall, seconds / max(wall, 1e-9),
              ' '.join('%.2f' % v for v in os.getloadavg())), flush=True)
     return 0
-
-
-class TaskJob(object):
-    """--task: the runs of a maze task."""
-
-    errors = (MazeError, ValueError)
-
-    def __init__(self, args):
-        self.plan = plan_runs(args.task, args.world, args.starts, args.seed, args.noise)
-        self.default_stem = 'task%s_video' % args.task
-
-    def prepare(self, size, speed, fps):
-        self.runs = record_runs(self.plan, say)
-        self.video = TaskVideo(size, self.plan.kind, self.plan.world, self.runs,
-                               'noise %s' % self.plan.noise, speed, fps)
-        self.specs = timeline(self.runs, speed, fps)
-        simulated = sum(run.result.sim_time for run in self.runs)
-        return '%s, %.1f s simulated' % (count(len(self.runs), 'start'), simulated)
-
-    def render(self, video, progress):
-        self.video.render(video, self.specs, progress)

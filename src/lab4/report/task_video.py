@@ -15,11 +15,12 @@ from collections import namedtuple
 
 import numpy as np
 
+from lab4.maze.world import MazeError
 from lab4.report.canvas import MONO, SANS, VideoCanvas
 from lab4.report.cards import card, count
 from lab4.report.console_panel import COLOURS, ConsolePanel
 from lab4.report.maze_view import MazeView
-from lab4.report.task_recording import TRACE_COLUMNS, batch_lines
+from lab4.report.task_recording import TRACE_COLUMNS, batch_lines, plan_runs, record_runs
 
 TITLE_SECONDS = 2.5     # video seconds of each run's title card
 END_SECONDS = 2.5       # pause on a run's last state
@@ -160,3 +161,27 @@ class TaskVideo(object):
             now[_TIME], now[_GPS_X], now[_GPS_Y], cell if cell is not None else '-',
             now[_COLLISIONS]))
         self.status.set_color(COLOURS['bad'] if now[_COLLISIONS] else 'black')
+
+
+class TaskJob(object):
+    """record_video --task: the runs planned and checked; prepare() records them and lays out the
+    video, render() writes it."""
+
+    errors = (MazeError,)
+
+    def __init__(self, task, world, starts, seed, noise, say):
+        self.plan = plan_runs(task, world, starts, seed, noise)
+        self.say = say
+        self.default_stem = 'task%s_video' % task
+
+    def prepare(self, size, speed, fps):
+        """Record the runs; a few words on what the video holds."""
+        self.runs = record_runs(self.plan, self.say)
+        self.video = TaskVideo(size, self.plan.kind, self.plan.world, self.runs,
+                               'noise %s' % self.plan.noise, speed, fps)
+        self.specs = timeline(self.runs, speed, fps)
+        simulated = sum(run.result.sim_time for run in self.runs)
+        return '%s, %.1f s simulated' % (count(len(self.runs), 'start'), simulated)
+
+    def render(self, video, progress):
+        self.video.render(video, self.specs, progress)
