@@ -7,6 +7,10 @@
   <arg name="seed" default="0" doc="seeds the random start and all sensor noise"/>
   <arg name="rate" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="rviz" default="auto" doc="auto (only when DISPLAY is set) | true | false"/>
+  <arg name="robot" default="rosbot" doc="rosbot | hambot: the FAIRIS-Lite robot generation (the task controllers drive the rosbot)"/>
+  <arg name="noise" default="" doc="sensor noise: default | noisy | {lidar_sigma: S, ...}; empty: config/maze.yaml's"/>
+  <arg name="wait_for_controller" default="$(eval str(arg('task')) != 'none')"
+       doc="true: the clock starts with the first step call (lockstep); default: true with a task"/>
   <arg name="world_used" value="$(eval arg('world') or ('task2' if str(arg('task')) == '2' else 'task1'))"/>
 
   <!-- Debian's ROS runs on /usr/bin/python3; scripts use #!/usr/bin/env python3. -->
@@ -25,8 +29,10 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="rate" value="$(arg rate)"/>
     <param name="rviz" type="str" value="$(arg rviz)"/>
+    <param name="robot" type="str" value="$(arg robot)"/>
+    <rosparam if="$(eval arg('noise') != '')" param="noise" subst_value="true">$(arg noise)</rosparam>
     <!-- With a controller the clock starts with its first step call (lockstep). -->
-    <param name="wait_for_controller" value="$(eval str(arg('task')) != 'none')"/>
+    <param name="wait_for_controller" value="$(arg wait_for_controller)"/>
   </node>
 
   <!-- The launch ends with the controller. roslaunch prints its own shutdown lines last, so the

@@ -3,6 +3,7 @@ import math
 import pytest
 
 from lab4.maze.robot_api import WHEEL_RADIUS
+from lab4.maze.robots import HAMBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.world import MazeError
 
@@ -23,33 +24,30 @@ def test_fairis_calls_drive_the_simulation():
     assert y == pytest.approx(26 * 0.032 * WHEEL_RADIUS + 0.02)
     assert len(robot.get_lidar_range_image()) == 800
     # the north wall face is 2.494 m from the start; ranges come in 1 cm steps
-    assert robot.lidar.getRangeImage()[400] == pytest.approx(2.494 - 26 * 0.032 * WHEEL_RADIUS, abs=0.0051)
+    assert robot.get_lidar_range_image()[400] == pytest.approx(2.494 - 26 * 0.032 * WHEEL_RADIUS, abs=0.0051)
     assert robot.get_collision_count() == 0
 
 
-def test_webots_style_camera():
+def test_camera_recognition():
     robot = SimRobot.from_world('task1', start='cell:13')
     robot.teleport_robot(0.0, 0.0, theta=math.pi / 4)
-    objects = robot.rgb_camera.getRecognitionObjects()
+    objects = robot.get_recognition_objects()
     assert [o.getColors() for o in objects] == [[1.0, 0.0, 0.0]]
-    assert robot.rgb_camera.getRecognitionNumberOfObjects() == 1
+    assert [o.id for o in objects] == [2]          # the second landmark of task1: NE, red
 
 
-def test_a_fairis_controller_runs_unchanged():
-    # Lines as a FAIRIS Lab 4 controller writes them (MyRobot calls, the supervisor's step).
+def test_start_teleport_and_truth():
     robot = SimRobot.from_world('task1', seed=4)
     robot.move_to_start()
     start = robot.sim.pose
-    assert start in robot.sim.world.starts
+    assert start in robot.sim.world.starts and robot.get_pose() == start
     robot.go_forward(30.0)                        # clamped to 26 rad/s
-    steps = 0
-    while steps < 10 and robot.experiment_supervisor.step(robot.timestep) != -1:
-        steps += 1
+    for _ in range(10):
+        assert robot.step(robot.timestep) == 0
     robot.stop()
-    assert robot.experiment_supervisor.getTime() == pytest.approx(0.32)
+    assert robot.get_time() == pytest.approx(0.32)
     assert robot.get_encoder_readings() == pytest.approx([26 * 0.32] * 4)
-    values = robot.compass.getValues()
-    assert math.degrees(math.atan2(values[0], values[1])) == pytest.approx(90.0)   # FAIRIS's bearing formula
+    assert robot.get_heading() == pytest.approx(90.0)
     robot.move_to_start(12)
     assert robot.sim.pose == robot.sim.world.starts[12]
     robot.teleport_robot(1.0, -1.0, theta=0.0)
@@ -70,3 +68,41 @@ def test_random_start_is_seeded():
 def test_bad_start():
     with pytest.raises(MazeError, match='no cell 99'):
         SimRobot.from_world('task1', start='cell:99')
+
+
+def test_hambot_geometry_and_sensors():
+    robot = SimRobot.from_world('task2', start='cell:13', model=HAMBOT)      # cell 13 facing north
+    assert (robot.wheel_radius, robot.axle_length, robot.max_motor_velocity) == (0.045, 0.184, 20.0)
+    ranges = robot.get_lidar_range_image()
+    assert len(ranges) == 360
+    # 0.494 m to the wall faces south (ray 0) and north (ray 180); open east, west
+    assert ranges[0] == pytest.approx(0.494) and ranges[180] == pytest.approx(0.494)
+    assert ranges[90] > 1.0 and ranges[270] > 1.0
+    robot.set_left_motors_velocity(25.0)          # clamped to 20
+    robot.set_right_motors_velocity(-25.0)
+    robot.step(320)
+    assert robot.get_encoder_readings() == pytest.approx([20 * 0.32, -20 * 0.32])
+    turned = 2 * 20 * 0.32 * 0.045 / 0.184         # rad, clockwise
+    assert robot.get_heading() == pytest.approx(90.0 - math.degrees(turned))
+    assert robot.get_gps()[:2] == pytest.approx(robot.get_pose()[:2])   # the HamBot's GPS is at its centre
+    assert robot.get_distance_readings() == []
+
+
+def test_one_wheel_moves_its_side_at_half_speed():
+    robot = SimRobot.from_world('task1', start='cell:13')          # facing north
+    robot.set_wheel_velocity(0, 10.0)             # front left alone
+    robot.set_wheel_velocity(1, 10.0)             # front right alone
+    robot.step(320)
+    assert robot.get_encoder_readings() == pytest.approx([3.2, 3.2, 0.0, 0.0])
+    assert robot.get_pose().y == pytest.approx(5.0 * 0.32 * WHEEL_RADIUS)   # each side at 5 rad/s
+
+
+def test_infrared_distance_sensors():
+    robot = SimRobot.from_world('task2', start='cell:13')          # walls 0.494 m north and south
+    front_left, front_right, rear_left, rear_right = robot.get_distance_readings()
+    # front pair 0.1 m ahead of the centre, beams 0.13 rad outwards
+    assert front_left == pytest.approx((0.494 - 0.1) / math.cos(0.13), abs=1e-9)
+    assert front_right == pytest.approx(front_left) and rear_left == pytest.approx(front_left)
+    assert rear_right == pytest.approx(front_left)
+    robot.teleport_robot(0.0, 0.0, theta=0.0)     # facing east: 2.5 m of open corridor
+    assert robot.get_distance_readings()[0] == 2.0

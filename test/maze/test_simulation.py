@@ -5,7 +5,10 @@ import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
-from lab4.maze.simulation import LIDAR_ANGLES, NOISE_PROFILES, MazeSimulation, noise_parameters
+from lab4.maze.robots import ROSBOT
+from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
+
+LIDAR_ANGLES = ROSBOT.lidar_angles
 from lab4.maze.world import StartPose, load_world
 
 

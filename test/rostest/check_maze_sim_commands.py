@@ -21,7 +21,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
-from lab4.maze.simulation import GPS_OFFSET, STEP_SECONDS
+from lab4.maze.simulation import STEP_SECONDS
 from lab4.msg import SensorState
 
 WAIT = 10.0          # wall s for a command to show in the published steps
@@ -34,9 +34,11 @@ def wrap_degrees(a):
 
 
 def centre(state):
-    """Robot centre from the GPS, 2 cm behind it along the compass heading (whole degrees: < 0.2 mm off)."""
-    heading = math.radians(state.compass)
-    return np.array([state.gps.x - GPS_OFFSET * math.cos(heading), state.gps.y - GPS_OFFSET * math.sin(heading)])
+    """Robot centre, the true pose the node reports, checked against the GPS 2 cm ahead of it."""
+    pose = state.pose
+    np.testing.assert_allclose([state.gps.x, state.gps.y],
+                               [pose.x + 0.02 * math.cos(pose.theta), pose.y + 0.02 * math.sin(pose.theta)], atol=1e-12)
+    return np.array([pose.x, pose.y])
 
 
 def seconds(first, last):

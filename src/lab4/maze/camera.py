@@ -11,13 +11,16 @@ import math
 
 from lab4.maze.ray_casting import line_of_sight
 from lab4.maze.robot_api import RecognizedObject
+from lab4.maze.robots import ROSBOT
 
-IMAGE_WIDTH = 640
-IMAGE_HEIGHT = 480
-FIELD_OF_VIEW = 1.04            # rad, horizontal
-LENS_OFFSET = 0.107             # m ahead of the robot centre
-LENS_HEIGHT = 0.2               # m above the floor (unverified; only moves v on the image)
-LENS_PITCH = math.radians(4.0)  # up
+# The RosBot's camera (the default): 640 x 480, 1.04 rad, the lens 0.107 m ahead of the centre,
+# 0.2 m up (unverified; only moves v on the image) and pitched up 4 degrees.
+IMAGE_WIDTH = ROSBOT.camera_width
+IMAGE_HEIGHT = ROSBOT.camera_height
+FIELD_OF_VIEW = ROSBOT.camera_fov
+LENS_OFFSET = ROSBOT.lens_offset
+LENS_HEIGHT = ROSBOT.lens_height
+LENS_PITCH = ROSBOT.lens_pitch
 
 
 class Camera(object):
@@ -29,6 +32,12 @@ class Camera(object):
         self.offset, self.lens_height, self.pitch = offset, lens_height, pitch
         self.focal = 0.5 * width / math.tan(0.5 * fov)   # pixels; square pixels
 
+    @classmethod
+    def of(cls, model):
+        """The camera of robot generation `model` (a lab4.maze.robots.RobotModel)."""
+        return cls(model.camera_width, model.camera_height, model.camera_fov, model.lens_offset,
+                   model.lens_height, model.lens_pitch)
+
     def lens_position(self, x, y, theta):
         return x + self.offset * math.cos(theta), y + self.offset * math.sin(theta)
 
@@ -37,7 +46,7 @@ class Camera(object):
         cx, cy = self.lens_position(x, y, theta)
         cos_t, sin_t = math.cos(theta), math.sin(theta)
         seen = []
-        for mark in landmarks:
+        for number, mark in enumerate(landmarks, 1):
             dx, dy = mark.x - cx, mark.y - cy
             dist = math.hypot(dx, dy)
             if dist <= mark.radius:
@@ -60,7 +69,7 @@ class Camera(object):
                 size=(2.0 * mark.radius, mark.height),
                 position_on_image=center,
                 size_on_image=(int(round(u1 - u0)), int(round(v1 - v0))),
-                colors=tuple(float(c) for c in mark.color)))
+                colors=tuple(float(c) for c in mark.color), id=number))
         return seen
 
     def _pixel(self, depth, bearing, z):

@@ -1,14 +1,15 @@
-"""Differential-drive kinematics of the ROSbot as FAIRIS models it (skid steer as two wheels).
+"""Differential-drive kinematics as FAIRIS models its robots (the RosBot's skid steer as two wheels);
+the geometry defaults are the RosBot's (lab4.maze.robots), a HamBot passes its own.
 
 Wheel angular velocities (rad/s, positive forward) map to a body velocity; a pose moves along the
 exact arc for one step, so a straight drive or a spin in place integrates without drift.
 """
 import math
 
-from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
+from lab4.maze.robots import ROSBOT
 
 
-def clamp_wheel_velocity(velocity, limit=MAX_MOTOR_VELOCITY):
+def clamp_wheel_velocity(velocity, limit=ROSBOT.max_wheel_velocity):
     """(velocity clamped to +-limit, whether it had to be changed); NaN is no command: 0."""
     velocity = float(velocity)
     if math.isnan(velocity):
@@ -17,13 +18,13 @@ def clamp_wheel_velocity(velocity, limit=MAX_MOTOR_VELOCITY):
     return clamped, clamped != velocity
 
 
-def body_velocity(left, right, wheel_radius=WHEEL_RADIUS, axle_length=AXLE_LENGTH):
+def body_velocity(left, right, wheel_radius=ROSBOT.wheel_radius, axle_length=ROSBOT.axle_length):
     """(forward speed m/s, turn rate rad/s counter-clockwise) of wheel speeds in rad/s."""
     v_left, v_right = left * wheel_radius, right * wheel_radius
     return 0.5 * (v_left + v_right), (v_right - v_left) / axle_length
 
 
-def wheel_velocities(linear, angular, wheel_radius=WHEEL_RADIUS, axle_length=AXLE_LENGTH):
+def wheel_velocities(linear, angular, wheel_radius=ROSBOT.wheel_radius, axle_length=ROSBOT.axle_length):
     """(left, right) wheel speeds in rad/s for a body velocity: the inverse of `body_velocity`."""
     half = 0.5 * angular * axle_length
     return (linear - half) / wheel_radius, (linear + half) / wheel_radius

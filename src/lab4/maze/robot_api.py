@@ -1,9 +1,10 @@
 """The FAIRIS-like robot interface every maze controller is written against.
 
 Two implementations stand behind it: an in-process one over the pure simulator (fast, for batch runs
-and unit tests) and one over the simulator node's ROS topics. A FAIRIS controller keeps its calls:
-the MyRobot names below, `robot.experiment_supervisor.step(robot.timestep)` and `.getTime()`, and
-the Webots device handles `robot.rgb_camera`, `robot.lidar`, `robot.compass`.
+and unit tests) and one over the simulator node's ROS topics. Each drives one robot generation
+(lab4.maze.robots: the RosBot unless told otherwise). The MyRobot names of the RosBot are kept
+(`set_left_motors_velocity`, ...); the full FAIRIS-Lite / Webots face of both generations, for
+controllers written for FAIRIS, is lab4.fairis, built on this interface.
 """
 import abc
 import functools
@@ -13,19 +14,25 @@ from collections import namedtuple
 import numpy as np
 
 from lab4.common.pose2d import wrap
+from lab4.maze.robots import ROBOTS, ROSBOT
 
 TIMESTEP_MS = 32
-WHEEL_RADIUS = 0.043          # m
-AXLE_LENGTH = 0.265           # m, effective track as FAIRIS uses it
-MAX_MOTOR_VELOCITY = 26.0     # rad/s, FAIRIS clamps (and warns) beyond this
-LIDAR_RAYS = 800
+# The default generation's (the RosBot's) geometry, for code written for it alone.
+WHEEL_RADIUS = ROSBOT.wheel_radius
+AXLE_LENGTH = ROSBOT.axle_length
+MAX_MOTOR_VELOCITY = ROSBOT.max_wheel_velocity
+LIDAR_RAYS = ROSBOT.lidar_rays
 
 
 @functools.lru_cache(maxsize=None)
 def lidar_ray_angles(n_rays=LIDAR_RAYS):
-    """Angle (rad, counter-clockwise from forward) of every ray of the FAIRIS range image: ray i
-    points 3.14 - i * 6.28 / (n - 1), so index 0 is backwards, 200 left, 400 forward, 600 right.
-    Computed once per n_rays (every lidar_rays_toward call needs it), so read-only."""
+    """Angle (rad, counter-clockwise from forward) of every ray of a FAIRIS range image of
+    `n_rays`: that robot generation's layout (RobotModel.lidar_angles; the RosBot's 800 rays point
+    3.14 - i * 6.28 / 799, so index 0 is backwards, 200 left, 400 forward, 600 right), else the
+    RosBot's formula spread over n_rays. Computed once per n_rays, so read-only."""
+    for model in ROBOTS.values():
+        if model.lidar_rays == n_rays:
+            return model.lidar_angles
     angles = 3.14 - np.arange(n_rays) * 6.28 / (n_rays - 1)
     angles.flags.writeable = False
     return angles
@@ -46,12 +53,14 @@ def lidar_median_range(ranges, bearing, half_width):
 
 
 class RecognizedObject(namedtuple('RecognizedObject',
-                                  'position size position_on_image size_on_image colors')):
+                                  'position size position_on_image size_on_image colors id',
+                                  defaults=(0,))):
     """One landmark seen by camera recognition, with Webots' getter names.
 
     position: (x forward = depth to the cylinder axis, y left, z up) in m, relative to the camera;
     size: (width, height) in m; position_on_image: (u from the left, v from the top) in pixels;
-    size_on_image: (w, h) in pixels; colors: (r, g, b) in 0..1.
+    size_on_image: (w, h) in pixels; colors: (r, g, b) in 0..1; id: the landmark's number, 1.. in
+    the world's order (Webots reports a node id, the same for the same object every step).
     """
 
     def getPosition(self):
@@ -70,48 +79,37 @@ class RecognizedObject(namedtuple('RecognizedObject',
         return list(self.colors)
 
 
-class WebotsDevice(object):
-    """A Webots device handle whose getters forward to the robot."""
-
-    def __init__(self, **getters):
-        self.__dict__.update(getters)
-
-
 class FairisRobot(abc.ABC):
-    """FAIRIS-like calls; sensors read the state after the last completed `step`."""
+    """FAIRIS-like calls over one robot of generation `model`; sensors read the state after the
+    last completed `step`. Wheel commands are clamped to the model's maximum with a warning."""
 
     timestep = TIMESTEP_MS
-    wheel_radius = WHEEL_RADIUS
-    axle_length = AXLE_LENGTH
-    max_motor_velocity = MAX_MOTOR_VELOCITY
+    model = ROSBOT
 
     @property
-    def experiment_supervisor(self):
-        """FAIRIS controllers step and read the time through the Webots supervisor."""
-        return WebotsDevice(step=self.step, getTime=self.get_time)
+    def wheel_radius(self):
+        return self.model.wheel_radius
 
     @property
-    def rgb_camera(self):
-        return WebotsDevice(getRecognitionObjects=self.get_recognition_objects,
-                            getRecognitionNumberOfObjects=lambda: len(self.get_recognition_objects()))
+    def axle_length(self):
+        return self.model.axle_length
 
     @property
-    def lidar(self):
-        return WebotsDevice(getRangeImage=lambda: list(self.get_lidar_range_image()))
-
-    @property
-    def compass(self):
-        # Webots' compass points north in the robot frame; FAIRIS turns it into the heading.
-        heading = math.radians(self.get_compass_reading())
-        return WebotsDevice(getValues=lambda: [math.sin(heading), math.cos(heading), 0.0])
+    def max_motor_velocity(self):
+        return self.model.max_wheel_velocity
 
     @abc.abstractmethod
     def set_left_motors_velocity(self, velocity):
-        """Both left wheels, rad/s (clamped to +-26 with a warning)."""
+        """Every left wheel, rad/s."""
 
     @abc.abstractmethod
     def set_right_motors_velocity(self, velocity):
-        """Both right wheels, rad/s (clamped to +-26 with a warning)."""
+        """Every right wheel, rad/s."""
+
+    @abc.abstractmethod
+    def set_wheel_velocity(self, wheel, velocity):
+        """Wheel number `wheel` (model.wheel_names order) alone, rad/s. A side moves at the mean
+        of its wheels' speeds; each encoder counts its own wheel."""
 
     def stop(self):
         self.set_left_motors_velocity(0.0)
@@ -128,15 +126,22 @@ class FairisRobot(abc.ABC):
 
     @abc.abstractmethod
     def get_lidar_range_image(self):
-        """800 ranges in FAIRIS order: index 0 backwards, 200 left, 400 forward, 600 right (m, inf = no hit)."""
+        """model.lidar_rays ranges in FAIRIS order (m, inf = no hit); the RosBot's: index 0
+        backwards, 200 left, 400 forward, 600 right."""
 
     @abc.abstractmethod
     def get_compass_reading(self):
         """Heading in whole degrees, 0 east, 90 north, counter-clockwise, in [0, 360)."""
 
     @abc.abstractmethod
+    def get_heading(self):
+        """The heading get_compass_reading rounds (degrees, with the same noise), for the
+        Webots compass and inertial unit, which are not rounded."""
+
+    @abc.abstractmethod
     def get_encoder_readings(self):
-        """Cumulative wheel angles (rad): front-left, front-right, rear-left, rear-right."""
+        """Cumulative wheel angles (rad), one per wheel in model.wheel_names order (the RosBot's:
+        front-left, front-right, rear-left, rear-right)."""
 
     def get_front_left_motor_encoder_reading(self):
         return self.get_encoder_readings()[0]
@@ -151,12 +156,26 @@ class FairisRobot(abc.ABC):
         return self.get_encoder_readings()[3]
 
     @abc.abstractmethod
+    def get_distance_readings(self):
+        """Infrared distance sensor readings (m), one per model.range_sensors entry."""
+
+    @abc.abstractmethod
     def get_recognition_objects(self):
         """[RecognizedObject] the camera recognises now."""
 
     @abc.abstractmethod
     def get_gps(self):
         """(x, y, z) in m. For evaluation only: controllers must not localize or steer with it."""
+
+    @abc.abstractmethod
+    def get_pose(self):
+        """The true pose (x, y, theta) of the robot centre, as a Webots supervisor reads it.
+        For evaluation only, like the GPS."""
+
+    @abc.abstractmethod
+    def teleport_robot(self, x=0.0, y=0.0, z=0.0, theta=math.pi / 3):
+        """FAIRIS's signature: the robot at (x, y) facing theta (rad); z is ignored (the arena is flat). The
+        sensors read the new pose at once; encoders keep counting, as in Webots."""
 
     @abc.abstractmethod
     def get_time(self):

@@ -4,7 +4,8 @@
     while robot.step(robot.timestep) != -1:
         ...
 
-Also offers FAIRIS's start and teleport helpers (`move_to_start`, `teleport_robot`).
+Also offers FAIRIS's start and teleport helpers (`move_to_start`, `teleport_robot`). The robot is
+the simulation's generation (MazeSimulation.model; `from_world(..., model=HAMBOT)`).
 """
 import logging
 import math
@@ -12,6 +13,7 @@ import math
 import numpy as np
 
 from lab4.maze.robot_api import TIMESTEP_MS, FairisRobot
+from lab4.maze.robots import ROSBOT
 from lab4.maze.simulation import MazeSimulation
 from lab4.maze.world import load_world, resolve_start
 
@@ -22,21 +24,26 @@ class SimRobot(FairisRobot):
 
     def __init__(self, simulation):
         self.sim = simulation
+        self.model = simulation.model
 
     @classmethod
-    def from_world(cls, world='task1', start='random', seed=0, noise='default', max_time=None):
-        """A robot in `world` (a World, a package world name or a FAIRIS .xml path) at `start`
-        ('random' drawn from `seed`, 'cell:N' or 'index:N')."""
+    def from_world(cls, world='task1', start='random', seed=0, noise='default', max_time=None, model=ROSBOT):
+        """A robot of generation `model` in `world` (a World, a package world name or a FAIRIS
+        .xml path) at `start` ('random' drawn from `seed`, 'cell:N' or 'index:N')."""
         if not hasattr(world, 'walls'):
             world = load_world(world)
         pose = resolve_start(world, start, np.random.default_rng(seed))
-        return cls(MazeSimulation(world, pose, seed=seed, noise=noise, max_time=max_time))
+        return cls(MazeSimulation(world, pose, seed=seed, noise=noise, max_time=max_time, model=model))
 
     def set_left_motors_velocity(self, velocity):
         self._warn_clamped(self.sim.set_wheel_velocities(left=velocity), velocity)
 
     def set_right_motors_velocity(self, velocity):
         self._warn_clamped(self.sim.set_wheel_velocities(right=velocity), velocity)
+
+    def set_wheel_velocity(self, wheel, velocity):
+        self._warn_clamped([self.model.wheel_names[wheel]] if self.sim.set_wheel_velocity(wheel, velocity) else [],
+                           velocity)
 
     def _warn_clamped(self, clamped, velocity):
         if clamped:
@@ -56,6 +63,12 @@ class SimRobot(FairisRobot):
     def get_compass_reading(self):
         return self.sim.compass()
 
+    def get_heading(self):
+        return self.sim.heading()
+
+    def get_distance_readings(self):
+        return list(self.sim.distance_sensors())
+
     def get_encoder_readings(self):
         return list(self.sim.encoders)
 
@@ -65,6 +78,9 @@ class SimRobot(FairisRobot):
     def get_gps(self):
         return self.sim.gps()
 
+    def get_pose(self):
+        return self.sim.pose
+
     def get_time(self):
         return self.sim.time
 
@@ -72,8 +88,6 @@ class SimRobot(FairisRobot):
         return self.sim.collisions
 
     def teleport_robot(self, x=0.0, y=0.0, z=0.0, theta=math.pi / 3):
-        """FAIRIS's signature (z is ignored: the arena is flat). The sensors read the new pose at
-        once, so no calibration step is needed."""
         self.sim.teleport(x, y, theta)
 
     def move_to_start(self, index=None):

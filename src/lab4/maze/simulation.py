@@ -1,9 +1,11 @@
 """The kinematic FAIRIS maze simulation: one robot in one world, advanced in 32 ms steps.
 
-Per step the commanded wheel speeds (clamped at 26 rad/s) drive the robot along an exact arc; the
-collider cuts any translation that would overlap a wall or landmark. Encoders count the wheels'
-commanded rotation (with slip the ground moves less or more than the encoders say). Sensors are
-read after a step: each is computed lazily, once per step, only when read.
+The robot is one of FAIRIS's generations (lab4.maze.robots; the RosBot unless told otherwise). Per
+step the commanded wheel speeds (clamped at the model's maximum; each side moves at the mean of its
+wheels) drive the robot along an exact arc; the collider cuts any translation that would overlap a
+wall or landmark. Encoders count each wheel's commanded rotation (with slip the ground moves less
+or more than the encoders say). Sensors are read after a step: each is computed lazily, once per
+step, only when read.
 
 Noise is drawn from a numpy Generator seeded by (seed, step number, sensor), so a run's noise does
 not depend on which sensors a controller happens to read: the in-process robot and the ROS node,
@@ -17,19 +19,12 @@ from lab4.maze.camera import Camera
 from lab4.maze.collision import Collider
 from lab4.maze.drive import body_velocity, clamp_wheel_velocity, integrate_arc
 from lab4.maze.ray_casting import cast_rays, frame_edges
-from lab4.maze.robot_api import MAX_MOTOR_VELOCITY, TIMESTEP_MS, lidar_ray_angles
+from lab4.maze.robot_api import TIMESTEP_MS
+from lab4.maze.robots import ROSBOT
 from lab4.maze.world import StartPose
 
 STEP_SECONDS = TIMESTEP_MS / 1000.0
-LIDAR_MIN_RANGE = 0.09          # m; closer returns read +inf, as in Webots
-LIDAR_MAX_RANGE = 12.0          # m
-LIDAR_RESOLUTION = 0.01         # m, depth resolution
-GPS_OFFSET = 0.02               # m ahead of the robot centre
 GPS_HEIGHT = 0.0                # m, z reported by the GPS (unverified)
-
-# Ray i of the range image points LIDAR_ANGLES[i] from forward, counter-clockwise positive:
-# index 0 backwards, 200 left, 400 forward, 600 right (FAIRIS's clockwise order).
-LIDAR_ANGLES = lidar_ray_angles()
 
 # lidar_sigma: m, Gaussian on every range; encoder_slip: relative Gaussian on each side's ground
 # speed per step; compass_sigma: degrees, Gaussian before rounding. 'default' is FAIRIS's noise-free
@@ -58,20 +53,24 @@ def noise_parameters(noise):
 
 
 class MazeSimulation(object):
-    """World + robot state + sensors. `step()` advances 32 ms; False once the simulation ended."""
+    """World + robot (of generation `model`) + sensors. `step()` advances 32 ms; False once the
+    simulation ended."""
 
-    def __init__(self, world, start_pose=None, seed=0, noise='default', max_time=None, camera=None):
+    def __init__(self, world, start_pose=None, seed=0, noise='default', max_time=None, camera=None,
+                 model=ROSBOT):
         self.world = world
+        self.model = model
         self.seed = int(seed)
         self.noise = noise_parameters(noise)
         self.max_time = max_time
-        self.camera = camera or Camera()
-        self.collider = Collider(world)
+        self.camera = camera or Camera.of(model)
+        self.collider = Collider(world, model.footprint_radius)
         self.edges = frame_edges(self.collider.frames)
         self.steps = 0
         self.ended = False
-        self.left = self.right = 0.0
-        self.encoders = np.zeros(4)
+        self._left_wheels = model.side_mask()
+        self.wheels = np.zeros(len(model.wheel_names))      # commanded rad/s, per wheel
+        self.encoders = np.zeros(len(model.wheel_names))
         self._cache = {}
         pose = start_pose if start_pose is not None else world.start(0)
         self.teleport(*StartPose(*pose))
@@ -88,6 +87,15 @@ class MazeSimulation(object):
     def collisions(self):
         return self.collider.count
 
+    @property
+    def left(self):
+        """rad/s the left side moves at: the mean of its wheels' commands."""
+        return float(np.mean(self.wheels[self._left_wheels]))
+
+    @property
+    def right(self):
+        return float(np.mean(self.wheels[~self._left_wheels]))
+
     def teleport(self, x, y, theta):
         """Put the robot at a pose (FAIRIS teleport); encoders keep counting, as in Webots."""
         self.x, self.y = float(x), float(y)
@@ -95,14 +103,18 @@ class MazeSimulation(object):
         self._cache = {}
 
     def set_wheel_velocities(self, left=None, right=None):
-        """Command the wheel speeds (rad/s; None keeps a side); returns the sides that were clamped."""
+        """Command every wheel of a side (rad/s; None keeps a side); returns the sides that were
+        clamped."""
         clamped = []
-        if left is not None:
-            self.left, hit = clamp_wheel_velocity(left, MAX_MOTOR_VELOCITY)
-            clamped += ['left'] if hit else []
-        if right is not None:
-            self.right, hit = clamp_wheel_velocity(right, MAX_MOTOR_VELOCITY)
-            clamped += ['right'] if hit else []
+        for side, velocity, wheels in (('left', left, self._left_wheels), ('right', right, ~self._left_wheels)):
+            if velocity is not None:
+                self.wheels[wheels], hit = clamp_wheel_velocity(velocity, self.model.max_wheel_velocity)
+                clamped += [side] if hit else []
+        return clamped
+
+    def set_wheel_velocity(self, wheel, velocity):
+        """Command one wheel (model.wheel_names index; rad/s); True when it was clamped."""
+        self.wheels[wheel], clamped = clamp_wheel_velocity(velocity, self.model.max_wheel_velocity)
         return clamped
 
     def end(self):
@@ -117,11 +129,11 @@ class MazeSimulation(object):
         if slip > 0.0:
             factor = 1.0 + slip * self._rng(_SLIP).standard_normal(2)
             left, right = left * factor[0], right * factor[1]
-        linear, angular = body_velocity(left, right)
+        linear, angular = body_velocity(left, right, self.model.wheel_radius, self.model.axle_length)
         nx, ny, ntheta = integrate_arc(self.x, self.y, self.theta, linear, angular, STEP_SECONDS)
         self.x, self.y, _ = self.collider.move(self.x, self.y, nx, ny)
         self.theta = math.atan2(math.sin(ntheta), math.cos(ntheta))
-        self.encoders += STEP_SECONDS * np.array([self.left, self.right, self.left, self.right])
+        self.encoders += STEP_SECONDS * self.wheels
         self.steps += 1
         self._cache = {}
         return True
@@ -136,32 +148,51 @@ class MazeSimulation(object):
         return self._cache[sensor]
 
     def lidar(self):
-        """800 ranges in FAIRIS order (m; +inf for no return), computed once per step."""
+        """model.lidar_rays ranges in FAIRIS order (m; +inf for no return), computed once per step."""
         return self._once('lidar', self._lidar)
 
     def _lidar(self):
-        ranges = cast_rays(self.x, self.y, self.theta + LIDAR_ANGLES, self.edges, self.collider.circles)
+        model = self.model
+        ranges = cast_rays(self.x, self.y, self.theta + model.lidar_angles, self.edges, self.collider.circles)
         sigma = self.noise['lidar_sigma']
         if sigma > 0.0:
             ranges = ranges + sigma * self._rng(_LIDAR).standard_normal(ranges.shape)
-        ranges = np.round(ranges / LIDAR_RESOLUTION) * LIDAR_RESOLUTION
-        ranges[(ranges < LIDAR_MIN_RANGE) | (ranges > LIDAR_MAX_RANGE)] = np.inf
+        if model.lidar_resolution > 0.0:
+            ranges = np.round(ranges / model.lidar_resolution) * model.lidar_resolution
+        ranges[(ranges < model.lidar_min_range) | (ranges > model.lidar_max_range)] = np.inf
         return ranges
 
-    def compass(self):
-        """Heading in whole degrees, FAIRIS convention: 0 east, 90 north, CCW, in [0, 360)."""
-        return self._once('compass', self._compass)
+    def heading(self):
+        """Heading in degrees (CCW from east) as the compass senses it, noise included, not rounded."""
+        return self._once('heading', self._heading)
 
-    def _compass(self):
+    def _heading(self):
         degrees = math.degrees(self.theta)
         sigma = self.noise['compass_sigma']
         if sigma > 0.0:
             degrees += sigma * self._rng(_COMPASS).standard_normal()
-        return int(round(degrees)) % 360
+        return degrees
+
+    def compass(self):
+        """Heading in whole degrees, FAIRIS convention: 0 east, 90 north, CCW, in [0, 360)."""
+        return self._once('compass', lambda: int(round(self.heading())) % 360)
 
     def gps(self):
-        return self._once('gps', lambda: (self.x + GPS_OFFSET * math.cos(self.theta),
-                                          self.y + GPS_OFFSET * math.sin(self.theta), GPS_HEIGHT))
+        offset = self.model.gps_offset
+        return self._once('gps', lambda: (self.x + offset * math.cos(self.theta),
+                                          self.y + offset * math.sin(self.theta), GPS_HEIGHT))
+
+    def distance_sensors(self):
+        """Reading (m) of each of the model's infrared distance sensors: the range along its beam
+        to the nearest wall or landmark, model.range_sensor_max when nothing is nearer. Noise-free."""
+        return self._once('distance', self._distance_sensors)
+
+    def _distance_sensors(self):
+        cos_t, sin_t = math.cos(self.theta), math.sin(self.theta)
+        return [min(self.model.range_sensor_max,
+                    float(cast_rays(self.x + s.x * cos_t - s.y * sin_t, self.y + s.x * sin_t + s.y * cos_t,
+                                    [self.theta + s.angle], self.edges, self.collider.circles)[0]))
+                for s in self.model.range_sensors]
 
     def recognitions(self):
         """[RecognizedObject] the camera recognises now, computed once per step."""

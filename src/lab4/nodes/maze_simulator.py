@@ -9,7 +9,8 @@ Two ways to advance time:
   the reply carries the sensors after the last step, so a controller never misses a step however
   fast it runs. With `~wait_for_controller` the node does not free-run before that first call.
 Every step, in both modes, publishes all sensors and /clock; rviz markers go out at most
-`~display_rate` times per wall second.
+`~display_rate` times per wall second. `~teleport` (lab4/Teleport) puts the robot at a pose, as
+FAIRIS's teleport_robot does. `~robot` is the robot generation (lab4.maze.robots: rosbot, hambot).
 """
 import copy
 import sys
@@ -19,22 +20,20 @@ import time
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Point, PointStamped, TransformStamped, Twist, Vector3
+from geometry_msgs.msg import Point, PointStamped, Pose2D, TransformStamped, Twist, Vector3
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
 from std_msgs.msg import Float64, Header, UInt32
 
 from lab4.maze.drive import wheel_velocities
-from lab4.maze.simulation import (LIDAR_ANGLES, LIDAR_MAX_RANGE, LIDAR_MIN_RANGE, STEP_SECONDS,
-                                  MazeSimulation)
+from lab4.maze.robots import robot_model
+from lab4.maze.simulation import STEP_SECONDS, MazeSimulation
 from lab4.maze.world import MazeError, default_world, load_world, resolve_start
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
 from lab4.nodes.geometry import yaw_quaternion
 from lab4.nodes.maze_markers import MazeMarkers
 from lab4.nodes.params import typed_param, user_world
-from lab4.srv import Step, StepResponse
-
-WHEEL_JOINTS = ['front_left_wheel', 'front_right_wheel', 'rear_left_wheel', 'rear_right_wheel']
+from lab4.srv import Step, StepResponse, Teleport, TeleportResponse
 
 
 def recognition_msgs(objects):
@@ -42,7 +41,7 @@ def recognition_msgs(objects):
     return [RecognizedObject(position=Point(*o.position), size=Vector3(o.size[0], o.size[0], o.size[1]),
                              position_on_image=list(o.position_on_image),
                              size_on_image=list(o.size_on_image), colors=list(o.colors),
-                             model='landmark') for o in objects]
+                             model='landmark', id=o.id) for o in objects]
 
 
 class MazeSimNode(object):
@@ -53,6 +52,13 @@ class MazeSimNode(object):
             raise MazeError('task must be none, 1 or 2, not %r' % task)
         if str(rospy.get_param('~rviz', 'auto')) not in ('auto', 'true', 'false', 'True', 'False'):
             raise MazeError('rviz must be auto, true or false, not %r' % rospy.get_param('~rviz'))
+        try:
+            model = robot_model(rospy.get_param('~robot', 'rosbot'))
+        except ValueError as err:
+            raise MazeError(str(err))
+        if task != 'none' and model.name != 'rosbot':
+            raise MazeError('the task %s controller drives the RosBot; use robot:=rosbot with task:=%s '
+                            '(a %s controller of your own runs with rosrun lab4 fairis)' % (task, task, model.label))
         self.world = load_world(user_world(rospy.get_param('~world', '') or default_world(task)))
         seed = typed_param('seed', 0)
         if seed < 0:
@@ -60,7 +66,7 @@ class MazeSimNode(object):
         pose = resolve_start(self.world, rospy.get_param('~start', 'random'), np.random.default_rng(seed))
         max_time = typed_param('max_time', 0.0)
         self.sim = MazeSimulation(self.world, pose, seed=seed, noise=rospy.get_param('~noise', 'default'),
-                                  max_time=max_time if max_time > 0 else None)
+                                  max_time=max_time if max_time > 0 else None, model=model)
         self.rate = typed_param('rate', 1.0)
         if self.rate < 0:
             raise MazeError('rate must be >= 0 (0 = as fast as possible), not %g' % self.rate)
@@ -90,16 +96,27 @@ class MazeSimNode(object):
         rospy.Subscriber('cmd_vel', Twist, self._on_twist)
         rospy.Subscriber('cell_probabilities', CellProbabilities, self.markers.set_cell_probabilities)
         self.service = rospy.Service('~step', Step, self._on_step)
-        rospy.loginfo('maze simulator: world %s (%d x %d cells), start (%.2f, %.2f, %.0f deg) in cell %s, '
-                      'seed %d, rate %s', self.world.name, self.world.rows, self.world.cols, pose.x, pose.y,
-                      np.degrees(pose.theta), self.world.cell_at(pose.x, pose.y), seed,
+        self.teleport_service = rospy.Service('~teleport', Teleport, self._on_teleport)
+        rospy.loginfo('maze simulator: %s in world %s (%d x %d cells), start (%.2f, %.2f, %.0f deg) in cell %s, '
+                      'seed %d, rate %s', model.label, self.world.name, self.world.rows, self.world.cols, pose.x,
+                      pose.y, np.degrees(pose.theta), self.world.cell_at(pose.x, pose.y), seed,
                       self.rate or 'as fast as possible')
 
     # --- commands -----------------------------------------------------------------------------
     def _set(self, left=None, right=None):
-        clamped = self.sim.set_wheel_velocities(left, right)
+        self._warn_clamped(self.sim.set_wheel_velocities(left, right))
+
+    def _set_wheels(self, wheels):
+        model = self.sim.model
+        if len(wheels) != len(model.wheel_names):
+            raise rospy.ServiceException('the %s has %d wheels, the step request gave %d velocities'
+                                         % (model.label, len(model.wheel_names), len(wheels)))
+        self._warn_clamped([model.wheel_names[i] for i, v in enumerate(wheels) if self.sim.set_wheel_velocity(i, v)])
+
+    def _warn_clamped(self, clamped):
         if clamped:
-            rospy.logwarn_throttle(5.0, '%s motor velocity clamped to +-26 rad/s' % ' and '.join(clamped))
+            rospy.logwarn_throttle(5.0, '%s motor velocity clamped to +-%g rad/s'
+                                   % (' and '.join(clamped), self.sim.model.max_wheel_velocity))
 
     def _on_left(self, msg):
         with self.lock:
@@ -119,14 +136,27 @@ class MazeSimNode(object):
                 self.lockstep = True
                 self._anchor = None
                 rospy.loginfo('maze simulator: a controller called step; lockstep from now on')
-            self._set(req.left, req.right)
+            if req.wheels:
+                self._set_wheels(req.wheels)
+            else:
+                self._set(req.left, req.right)
             for _ in range(req.steps):
                 if not self._advance():
                     break
-            # Publishing wrote the topic's seq into the shared message's header; the reply has its own.
-            state = copy.copy(self.state_msg())
-            state.header = self.header(self.robot_frame)
-            return StepResponse(state)
+            return StepResponse(self.reply_state())
+
+    def _on_teleport(self, req):
+        with self.lock:
+            self.sim.teleport(req.x, req.y, req.theta)
+            self._state = (None, None)      # same step, new pose
+            self.publish_step()
+            return TeleportResponse(self.reply_state())
+
+    def reply_state(self):
+        # Publishing wrote the topic's seq into the shared message's header; the reply has its own.
+        state = copy.copy(self.state_msg())
+        state.header = self.header(self.robot_frame)
+        return state
 
     # --- stepping -----------------------------------------------------------------------------
     def _advance(self):
@@ -172,7 +202,8 @@ class MazeSimNode(object):
         if self._state[0] != key:
             self._state = (key, SensorState(
                 header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar().tolist(),
-                compass=sim.compass(), encoders=list(sim.encoders), gps=Point(*sim.gps()),
+                compass=sim.compass(), heading=sim.heading(), encoders=list(sim.encoders),
+                distances=sim.distance_sensors(), gps=Point(*sim.gps()), pose=Pose2D(*sim.pose),
                 recognitions=recognition_msgs(sim.recognitions()), collisions=sim.collisions, ended=sim.ended))
         return self._state[1]
 
@@ -181,18 +212,18 @@ class MazeSimNode(object):
         stamp = rospy.Time.from_sec(sim.time)
         self.pub_clock.publish(Clock(clock=stamp))
         # Heavy messages are only built for subscribers. LaserScan runs counter-clockwise from
-        # angle_min: ranges[j] is FAIRIS ray 799 - j.
+        # angle_min: ranges[j] is FAIRIS ray n - 1 - j.
         if self.pub_state.get_num_connections():
             self.pub_state.publish(self.state_msg())
         if self.pub_scan.get_num_connections():
+            model, angles = sim.model, sim.model.lidar_angles
             self.pub_scan.publish(LaserScan(
-                header=self.header(self.robot_frame), angle_min=float(LIDAR_ANGLES[-1]),
-                angle_max=float(LIDAR_ANGLES[0]), angle_increment=float(LIDAR_ANGLES[0] - LIDAR_ANGLES[1]),
-                time_increment=0.0, scan_time=STEP_SECONDS, range_min=LIDAR_MIN_RANGE,
-                range_max=LIDAR_MAX_RANGE, ranges=sim.lidar()[::-1].tolist()))
-        self.pub_encoders.publish(JointState(header=self.header(self.robot_frame), name=WHEEL_JOINTS,
-                                             position=list(sim.encoders),
-                                             velocity=[sim.left, sim.right, sim.left, sim.right]))
+                header=self.header(self.robot_frame), angle_min=float(angles[-1]),
+                angle_max=float(angles[0]), angle_increment=float(angles[0] - angles[1]),
+                time_increment=0.0, scan_time=STEP_SECONDS, range_min=model.lidar_min_range,
+                range_max=model.lidar_max_range, ranges=sim.lidar()[::-1].tolist()))
+        self.pub_encoders.publish(JointState(header=self.header(self.robot_frame), name=list(sim.model.wheel_names),
+                                             position=list(sim.encoders), velocity=list(sim.wheels)))
         self.pub_compass.publish(Float64(sim.compass()))
         self.pub_gps.publish(PointStamped(header=self.header(self.frame), point=Point(*sim.gps())))
         if self.pub_recognitions.get_num_connections():

@@ -3,44 +3,58 @@
 Every `step()` is one call of the simulator's lockstep service (`maze_sim/step`, lab4/Step): it
 sends the wheel velocities, the node advances the requested 32 ms steps and replies with all
 sensors, which the getters then return. Nothing waits on topics, so no step can be missed.
+`teleport_robot` calls `maze_sim/teleport`. The robot generation is the node's (`maze_sim/robot`).
 """
 import numpy as np
 import rospy
 
 from lab4.maze.drive import clamp_wheel_velocity
 from lab4.maze.robot_api import TIMESTEP_MS, FairisRobot, RecognizedObject
-from lab4.srv import Step
+from lab4.maze.robots import robot_model
+from lab4.maze.world import StartPose
+from lab4.srv import Step, Teleport
 
 
 class RosRobot(FairisRobot):
 
     def __init__(self, service='maze_sim/step', timeout=30.0):
         rospy.wait_for_service(service, timeout)
+        node = service.rsplit('/', 1)[0]
+        self.model = robot_model(rospy.get_param(node + '/robot', 'rosbot'))
         self._call = rospy.ServiceProxy(service, Step, persistent=True)
-        self.left = self.right = 0.0
-        self.state = self._call(0.0, 0.0, 0).state      # the state now, without stepping
+        self._teleport = rospy.ServiceProxy(node + '/teleport', Teleport)
+        self._left_wheels = self.model.side_mask()
+        self.wheels = np.zeros(len(self.model.wheel_names))
+        self.state = self._call(steps=0).state      # the state now, without stepping
 
-    def _clamped(self, side, velocity):
+    def _clamped(self, name, velocity):
         value, hit = clamp_wheel_velocity(velocity, self.max_motor_velocity)
         if hit:
             rospy.logwarn_throttle(5.0, '%s motor velocity %.3f rad/s clamped to +-%g'
-                                   % (side, velocity, self.max_motor_velocity))
+                                   % (name, velocity, self.max_motor_velocity))
         return value
 
     def set_left_motors_velocity(self, velocity):
-        self.left = self._clamped('left', velocity)
+        self.wheels[self._left_wheels] = self._clamped('left', velocity)
 
     def set_right_motors_velocity(self, velocity):
-        self.right = self._clamped('right', velocity)
+        self.wheels[~self._left_wheels] = self._clamped('right', velocity)
+
+    def set_wheel_velocity(self, wheel, velocity):
+        self.wheels[wheel] = self._clamped(self.model.wheel_names[wheel], velocity)
 
     def step(self, timestep=TIMESTEP_MS):
         """Advance `timestep` ms (whole 32 ms steps, at least one); -1 once the simulation ended
         or the simulator has gone away."""
         try:
-            self.state = self._call(self.left, self.right, max(1, int(round(timestep / float(TIMESTEP_MS))))).state
+            self.state = self._call(wheels=self.wheels.tolist(),
+                                    steps=max(1, int(round(timestep / float(TIMESTEP_MS))))).state
         except (rospy.ServiceException, rospy.ROSInterruptException):
             return -1
         return -1 if self.state.ended else 0
+
+    def teleport_robot(self, x=0.0, y=0.0, z=0.0, theta=np.pi / 3):
+        self.state = self._teleport(x, y, theta).state
 
     def get_lidar_range_image(self):
         return np.array(self.state.lidar, dtype=float)
@@ -48,17 +62,26 @@ class RosRobot(FairisRobot):
     def get_compass_reading(self):
         return self.state.compass
 
+    def get_heading(self):
+        return self.state.heading
+
     def get_encoder_readings(self):
         return list(self.state.encoders)
+
+    def get_distance_readings(self):
+        return list(self.state.distances)
 
     def get_recognition_objects(self):
         return [RecognizedObject(position=(o.position.x, o.position.y, o.position.z),
                                  size=(o.size.x, o.size.z), position_on_image=tuple(o.position_on_image),
-                                 size_on_image=tuple(o.size_on_image), colors=tuple(o.colors))
+                                 size_on_image=tuple(o.size_on_image), colors=tuple(o.colors), id=o.id)
                 for o in self.state.recognitions]
 
     def get_gps(self):
         return (self.state.gps.x, self.state.gps.y, self.state.gps.z)
+
+    def get_pose(self):
+        return StartPose(self.state.pose.x, self.state.pose.y, self.state.pose.theta)
 
     def get_time(self):
         return self.state.step * TIMESTEP_MS / 1000.0
