@@ -1,0 +1,131 @@
+"""Lab 4 Task 2 (localization by wall configuration) for the HamBot, Fall 2025 FAIRIS-Lite style.
+
+Histogram filter over the 25 cells of the known maze (fairis_tools.maze_map): at each cell centre
+the lidar's rear / left / front / right rays (0, 90, 180, 270) give the walls, turned into west,
+north, east and south by the inertial unit's yaw. Until the filter is sure of its cell the robot
+follows the right-hand wall; once sure it plans a route to the nearest cell it has not been to.
+It stops after 15 distinct cells.
+
+    rosrun lab4 fairis examples/hambot/lab4_task2.py
+"""
+import math
+from pathlib import Path
+
+import numpy as np
+
+from fairis_tools.maze_map import WALLS, neighbour, route
+from fairis_tools.my_robot import MyRobot
+
+robot = MyRobot()
+robot.load_environment(Path(__file__).resolve().parents[2] / 'worlds' / 'Fall25' / 'maze8.xml')
+robot.move_to_start()
+
+SIDES = 'WNES'
+YAW = {'E': 0.0, 'N': 90.0, 'W': 180.0, 'S': 270.0}
+RIGHT_HAND = {'N': 'ENWS', 'E': 'SENW', 'S': 'WSEN', 'W': 'NWSE'}   # try right, ahead, left, back
+HIT, FALSE_ALARM = 0.8, 0.4       # P(sees wall | wall), P(sees wall | no wall)
+P_MOVE = 0.9
+speed = 0.5 * robot.max_motor_velocity
+dt = robot.getBasicTimeStep()
+
+
+def yaw():
+    return math.degrees(robot.imu.getRollPitchYaw()[2]) % 360
+
+
+def facing():
+    return min(YAW, key=lambda side: abs((YAW[side] - yaw() + 180) % 360 - 180))
+
+
+def walls_seen():
+    """Set of sides (W, N, E, S) with a wall nearer than 0.75 m."""
+    ranges = robot.lidar.getRangeImage()
+    ahead = 'NESW'.index(facing())
+    seen = set()
+    for k, ray in enumerate((180, 270, 0, 90)):            # front, right, back, left
+        if min(ranges[(ray + d) % 360] for d in (-2, -1, 0, 1, 2)) < 0.75:
+            seen.add('NESW'[(ahead + k) % 4])
+    return seen
+
+
+def update(belief, seen):
+    likelihood = np.ones(25)
+    for cell in range(1, 26):
+        for side in SIDES:
+            wall = side in WALLS[cell]
+            p_wall = HIT if wall else FALSE_ALARM
+            likelihood[cell - 1] *= p_wall if side in seen else 1 - p_wall
+    belief = belief * likelihood
+    return belief / belief.sum()
+
+
+def predict(belief, side):
+    after = np.zeros(25)
+    for cell in range(1, 26):
+        nxt = neighbour(cell, side)
+        if nxt is None:
+            after[cell - 1] += belief[cell - 1]
+        else:
+            after[nxt - 1] += P_MOVE * belief[cell - 1]
+            after[cell - 1] += (1 - P_MOVE) * belief[cell - 1]
+    return after
+
+
+def rotate_to(side):
+    while True:
+        error = (YAW[side] - yaw() + 180) % 360 - 180
+        if abs(error) < 0.3:
+            break
+        w = max(0.5, min(speed, 0.15 * abs(error))) * (1 if error > 0 else -1)
+        robot.set_left_motor_velocity(-w)
+        robot.set_right_motor_velocity(w)
+        if robot.step() == -1:
+            return False
+    robot.stop()
+    return True
+
+
+def forward_one_cell(side):
+    if not rotate_to(side):
+        return False
+    start = robot.get_left_motor_encoder_reading() + robot.get_right_motor_encoder_reading()
+    ahead = robot.get_lidar_range_image()[180]
+    wall_stop = ahead - 1.0 if ahead < 1.8 else None
+    while (robot.get_left_motor_encoder_reading() + robot.get_right_motor_encoder_reading() - start) / 2 \
+            * robot.wheel_radius < 1.0:
+        if wall_stop is not None and robot.get_lidar_range_image()[180] <= wall_stop:
+            break
+        steer = 0.2 * ((YAW[side] - yaw() + 180) % 360 - 180)
+        robot.left_motor.setVelocity(speed - steer)
+        robot.right_motor.setVelocity(speed + steer)
+        if robot.step() == -1:
+            return False
+    robot.stop()
+    return robot.step() != -1
+
+
+belief = np.full(25, 1 / 25)
+been = []
+plan = []
+while len(been) < 15 and robot.getTime() < 400:
+    seen = walls_seen()
+    belief = update(belief, seen)
+    cell = int(np.argmax(belief)) + 1
+    sure = belief[cell - 1] > 0.85
+    if sure and cell not in been:
+        been.append(cell)
+    print('t = %6.2f s  walls %-4s  cell %2d  P = %.3f%s' % (robot.getTime(), ''.join(s for s in SIDES if s in seen),
+                                                            cell, belief[cell - 1], '  (sure)' if sure else ''))
+    if sure:
+        plan = plan or route(cell, lambda c: c not in been)
+        side = plan.pop(0) if plan else None
+    else:
+        plan = []
+        side = next(s for s in RIGHT_HAND[facing()] if s not in seen)
+    if side is None or not forward_one_cell(side):
+        break
+    belief = predict(belief, side)
+
+x, y, _ = robot.experiment_supervisor.getSelf().getPosition()
+print('stopped at t = %.1f s, sure of %d cells; true position (%.2f, %.2f), GPS %s, time step %d ms'
+      % (robot.getTime(), len(been), x, y, ['%.2f' % v for v in robot.gps.getValues()[:2]], dt))

@@ -1,0 +1,188 @@
+"""`rosrun lab4 fairis CONTROLLER.py [options]`: run a FAIRIS-Lite controller, unchanged, on the maze simulator.
+
+    rosrun lab4 fairis CONTROLLER.py [--world XML|NAME] [--worlds DIR] [--robot auto|rosbot|hambot]
+        [--my-robot FILE] [--start random|cell:N|index:N] [--seed N] [--noise PROFILE|K=V,..]
+        [--max-time S] [--log FILE] [--ros [--rviz] [--rate R]]
+
+As Webots does, the controller runs as a script in its own folder (the working directory, first on
+sys.path), here in this process; its FAIRIS and Webots imports find the stand-ins
+(lab4.fairis.import_hook). The robot is the generation --robot names, or the one the controller's
+names point to (lab4.fairis.generation_choice). In-process the simulation runs as fast as the
+controller; with --ros the controller drives the simulator node of maze.launch in lockstep (rviz
+with --rviz). matplotlib draws into PNGs beside the run log (lab4.fairis.figures). The run ends
+when the controller returns, or at --max-time (step returns -1), with one summary line. Exit
+status: 0 the controller returned (or exited 0), 1 it raised or exited non-zero, 2 bad input,
+130 Ctrl-C.
+"""
+import contextlib
+import os
+import re
+import runpy
+import sys
+import traceback
+
+from lab4.common.command_line import Parser, non_negative_int, positive_float
+from lab4.fairis import generations  # noqa: F401  (the stand-ins' classes, loaded before any run)
+from lab4.fairis.figures import saved_figures
+from lab4.fairis.generation_choice import choose_generation
+from lab4.fairis.import_hook import StandIns
+from lab4.fairis.session import RunAborted, RunOptions, Session, SimulationOver
+from lab4.maze.robots import ROBOTS
+from lab4.maze.sim_robot import SimRobot
+from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
+from lab4.maze.world import MazeError, load_world
+
+START_SPEC = re.compile(r'^(random|cell:\d+|index:\d+)$')
+
+
+def parse_noise(text):
+    """A noise profile name, or K=V,.. overrides of the default profile (lab4.maze.simulation)."""
+    if '=' not in text:
+        noise = text
+    else:
+        try:
+            noise = {k.strip(): float(v) for k, v in (item.split('=', 1) for item in text.split(',') if item.strip())}
+        except ValueError:
+            raise ValueError('--noise %s: expected a profile (%s) or K=V,.. with numbers'
+                             % (text, ', '.join(sorted(NOISE_PROFILES))))
+    noise_parameters(noise)
+    return noise
+
+
+def in_process(world_ref, world, model, pose, options):
+    """The simulated robot of a run without ROS: a SimRobot over its own MazeSimulation."""
+    return SimRobot(MazeSimulation(world, pose, seed=options.seed, noise=options.noise, model=model))
+
+
+def ros_home_path(*parts):
+    return os.path.join(os.environ.get('ROS_HOME') or os.path.expanduser('~/.ros'), *parts)
+
+
+def controller_traceback(err, controller):
+    """The traceback of `err` from the controller's first frame on (the runner's frames cut)."""
+    report = traceback.TracebackException(type(err), err, err.__traceback__)
+    frames = list(report.stack)
+    first = next((k for k, f in enumerate(frames) if os.path.abspath(f.filename) == controller), 0)
+    report.stack = traceback.StackSummary.from_list(frames[first:])
+    return ''.join(report.format())
+
+
+@contextlib.contextmanager
+def as_webots_runs(controller):
+    """The controller's folder as working directory and first on sys.path, argv its name."""
+    folder = os.path.dirname(controller)
+    cwd, argv, path = os.getcwd(), sys.argv, list(sys.path)
+    os.chdir(folder)
+    sys.path.insert(0, folder)
+    sys.argv = [controller]
+    try:
+        yield
+    finally:
+        os.chdir(cwd)
+        sys.argv = argv
+        sys.path[:] = path
+
+
+def execute(controller):
+    """Run the controller script; (outcome words, exit status)."""
+    try:
+        runpy.run_path(controller, run_name='__main__')
+        return 'returned', 0
+    except SimulationOver:
+        return 'was stopped: it went on stepping after the simulation had ended', 0
+    except SystemExit as end:
+        return 'exited (sys.exit(%r))' % (end.code,), 0 if end.code in (None, 0) else 1
+    except KeyboardInterrupt:
+        return 'was interrupted (Ctrl-C)', 130
+    except RunAborted:
+        raise
+    except BaseException as err:   # the controller's own error: its traceback, as Python shows it
+        sys.stdout.flush()
+        print(controller_traceback(err, controller), end='', file=sys.stderr, flush=True)
+        return 'raised %s' % type(err).__name__, 1
+
+
+def say(text):
+    print(text, flush=True)
+
+
+def build_parser():
+    parser = Parser(prog='fairis', description=__doc__.split('\n')[0].split(': ', 1)[1])
+    parser.add_argument('controller', help='the FAIRIS controller script (.py)')
+    parser.add_argument('--world', help="package world name or world file: used instead of what load_environment names")
+    parser.add_argument('--worlds', help='a FAIRIS worlds folder: load_environment finds its file here by term and name')
+    parser.add_argument('--robot', default='auto', choices=['auto'] + sorted(ROBOTS),
+                        help='robot generation (default auto: from the names the controller uses)')
+    parser.add_argument('--my-robot', help="a student's my_robot.py to use instead of the stock MyRobot")
+    parser.add_argument('--start', default='random', help='random (default) | cell:N | index:N: where move_to_start goes')
+    parser.add_argument('--seed', type=non_negative_int, default=0, help='seeds the random start and the noise')
+    parser.add_argument('--noise', default='default', help='noise profile (%s) or K=V,.. (lidar_sigma, encoder_slip, '
+                        'compass_sigma)' % ', '.join(sorted(NOISE_PROFILES)))
+    parser.add_argument('--max-time', type=positive_float, help='s of simulated time, then step returns -1')
+    parser.add_argument('--log', help='run log CSV (figures go beside it); default $ROS_HOME/lab4/fairis/NAME.csv')
+    parser.add_argument('--ros', action='store_true', help='drive the simulator node (maze.launch) in lockstep')
+    parser.add_argument('--rviz', action='store_true', help='with --ros: show the run in rviz')
+    parser.add_argument('--rate', type=float, help='with --ros: simulated s per wall s, 0 = as fast as possible '
+                        '(default 1 with --rviz, else 0)')
+    return parser
+
+
+def check(parser, args):
+    """One `error: ...` line (exit 2) for input that cannot run."""
+    if not os.path.isfile(args.controller):
+        parser.error('controller %s: no such file' % args.controller)
+    if args.my_robot and not os.path.isfile(args.my_robot):
+        parser.error('--my-robot %s: no such file' % args.my_robot)
+    if args.worlds and not os.path.isdir(args.worlds):
+        parser.error('--worlds %s: no such folder' % args.worlds)
+    if not START_SPEC.match(args.start):
+        parser.error('--start must be random, cell:N or index:N, not %r' % args.start)
+    try:
+        args.noise = parse_noise(args.noise)
+        if args.world:
+            load_world(args.world)
+    except (ValueError, MazeError) as err:
+        parser.error(str(err))
+    if (args.rviz or args.rate is not None) and not args.ros:
+        parser.error('--rviz and --rate need --ros')
+    if args.rviz and not os.environ.get('DISPLAY'):
+        parser.error('--rviz needs a display, and DISPLAY is not set')
+    if args.rate is not None and not args.rate >= 0:
+        parser.error('--rate must be >= 0 (0 = as fast as possible), not %g' % args.rate)
+
+
+def main(argv=None, ros_backend=None):
+    """Entry point; `ros_backend(args)` makes the --ros backend (lab4.nodes.fairis)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    check(parser, args)
+    controller = os.path.abspath(args.controller)
+    my_robot = os.path.abspath(args.my_robot) if args.my_robot else None
+    if args.robot == 'auto':
+        model, reason = choose_generation(controller, my_robot)
+    else:
+        model, reason = ROBOTS[args.robot], '--robot'
+    stem = os.path.splitext(os.path.basename(controller))[0]
+    log_path = os.path.abspath(args.log) if args.log else ros_home_path('lab4', 'fairis', stem + '.csv')
+    options = RunOptions(world=args.world, worlds_dir=os.path.abspath(args.worlds) if args.worlds else None,
+                         start=args.start, seed=args.seed, noise=args.noise, max_time=args.max_time,
+                         explicit_robot=args.robot != 'auto')
+    say('fairis: %s on the %s (%s), %s' % (os.path.basename(controller), model.label, reason,
+                                           'over the simulator node (--ros)' if args.ros else 'in-process'))
+    backend = ros_backend(args) if args.ros else in_process
+    try:
+        with Session(options, model, backend, say, log_path) as session:
+            with StandIns(os.path.dirname(controller), my_robot), as_webots_runs(controller), \
+                    saved_figures(os.path.splitext(log_path)[0]) as figures:
+                outcome, status = execute(controller)
+            if session.ended:
+                outcome += ' (%s)' % session.ended
+            files = ['run log %s' % log_path] if session.robot else []
+            files += ['%d figure%s: %s' % (len(figures), 's' * (len(figures) != 1), ', '.join(figures))] if figures else []
+            if files:
+                say('fairis: %s' % '; '.join(files))
+            say(session.summary('%s %s' % (os.path.basename(controller), outcome)))
+    except RunAborted as err:
+        print('error: %s' % err, file=sys.stderr)
+        return 2
+    return status
