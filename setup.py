@@ -3,8 +3,10 @@ from catkin_pkg.python_setup import generate_distutils_setup
 
 setup(**generate_distutils_setup(
     packages=['lab4', 'lab4.common', 'lab4.fairis', 'lab4.localization', 'lab4.maze', 'lab4.nodes', 'lab4.report',
-              'lab4.tasks'],
-    # The stand-in modules the FAIRIS runner serves to controllers (lab4.fairis.import_hook).
-    package_data={'lab4.fairis': ['stand_in_modules/*.py', 'stand_in_modules/*.md', 'stand_in_modules/*/*.py',
-                                  'stand_in_modules/*/*/*.py', 'stand_in_modules/*/*/*/*.py']},
+              'lab4.tasks',
+              # Installed inside lab4; the FAIRIS runner serves them under their own names.
+              'lab4.fairis.stand_in_modules', 'lab4.fairis.stand_in_modules.fairis_tools',
+              'lab4.fairis.stand_in_modules.fairis_lib', 'lab4.fairis.stand_in_modules.fairis_lib.robot_lib',
+              'lab4.fairis.stand_in_modules.WebotsSim', 'lab4.fairis.stand_in_modules.WebotsSim.libraries',
+              'lab4.fairis.stand_in_modules.WebotsSim.libraries.RobotLib'],
     package_dir={'': 'src'}))

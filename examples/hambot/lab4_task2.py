@@ -43,7 +43,7 @@ def walls_seen():
     ahead = 'NESW'.index(facing())
     seen = set()
     for k, ray in enumerate((180, 270, 0, 90)):            # front, right, back, left
-        if min(ranges[(ray + d) % 360] for d in (-2, -1, 0, 1, 2)) < 0.75:
+        if np.median([ranges[(ray + d) % 360] for d in range(-3, 4)]) < 0.75:
             seen.add('NESW'[(ahead + k) % 4])
     return seen
 
@@ -89,13 +89,17 @@ def forward_one_cell(side):
     if not rotate_to(side):
         return False
     start = robot.get_left_motor_encoder_reading() + robot.get_right_motor_encoder_reading()
-    ahead = robot.get_lidar_range_image()[180]
+    ahead = np.median(robot.get_lidar_range_image()[177:184])
     wall_stop = ahead - 1.0 if ahead < 1.8 else None
     while (robot.get_left_motor_encoder_reading() + robot.get_right_motor_encoder_reading() - start) / 2 \
             * robot.wheel_radius < 1.0:
-        if wall_stop is not None and robot.get_lidar_range_image()[180] <= wall_stop:
+        if wall_stop is not None and np.median(robot.get_lidar_range_image()[177:184]) <= wall_stop:
             break
         steer = 0.2 * ((YAW[side] - yaw() + 180) % 360 - 180)
+        ranges = robot.lidar.getRangeImage()
+        left, right = np.median(ranges[87:94]), np.median(ranges[267:274])
+        if left < 0.8 and right < 0.8:                     # between two walls: keep to the middle
+            steer += 20.0 * (left - right) / 2
         robot.left_motor.setVelocity(speed - steer)
         robot.right_motor.setVelocity(speed + steer)
         if robot.step() == -1:

@@ -77,7 +77,7 @@ class MyRobot(HamBot):
             self.set_left_motor_velocity(-self.cruise)
             self.set_right_motor_velocity(self.cruise)
             self.tick()
-            turned += (self.yaw() - last) % 360
+            turned += (self.yaw() - last + 180) % 360 - 180
             last = self.yaw()
         self.face(start)
         return {colour: d for colour, (_, d) in best.items()}

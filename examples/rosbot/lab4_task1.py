@@ -90,7 +90,7 @@ def look_around():
         robot.set_right_motors_velocity(SPIN)
         advance()
         now = robot.get_compass_reading()
-        turned += (now - last) % 360
+        turned += (now - last + 180) % 360 - 180
         last = now
     robot.stop()
     advance()

@@ -10,6 +10,7 @@ been sure of its cell for 15 different cells.
     rosrun lab4 fairis examples/rosbot/lab4_task2.py
 """
 import math
+import statistics
 
 from WebotsSim.libraries.MyRobot import MyRobot
 
@@ -47,14 +48,18 @@ def off(target):
     return (target - compass() + 180) % 360 - 180
 
 
+def ray_range(scan, index):
+    """The median of the nine rays around `index`: one noisy ray does not decide."""
+    return statistics.median(scan[(index + k) % 800] for k in range(-4, 5))
+
+
 def read_walls():
     """'WNES' string of what the lidar sees, the robot facing a grid direction."""
     scan = robot.get_lidar_range_image()
     facing = min(HEADING, key=lambda side: abs(off(HEADING[side])))
     ahead = 'NESW'.index(facing)
     # rays: 400 ahead, 600 right, 0 behind, 200 left
-    by_side = {'NESW'[(ahead + k) % 4]: min(scan[i - 2:i + 3] if i else scan[-2:] + scan[:3])
-               for k, i in enumerate((400, 600, 0, 200))}
+    by_side = {'NESW'[(ahead + k) % 4]: ray_range(scan, i) for k, i in enumerate((400, 600, 0, 200))}
     return ''.join('1' if by_side[side] < WALL_RANGE else '0' for side in SIDES)
 
 
@@ -100,10 +105,10 @@ def move(side):
     if not turn(side):
         return False
     start = wheels()
-    front = robot.get_lidar_range_image()[400]
+    front = ray_range(robot.get_lidar_range_image(), 400)
     stop_at = front - 1.0 if front < 2.0 else None
     while (wheels() - start) * robot.wheel_radius < 1.0:
-        front = robot.get_lidar_range_image()[400]
+        front = ray_range(robot.get_lidar_range_image(), 400)
         if stop_at is not None and front <= stop_at or robot.get_front_left_distance_reading() < 0.08:
             break
         steer = 0.3 * off(HEADING[side])
@@ -136,8 +141,8 @@ while moves < 60:
     if len(sure_of) >= 15:
         break
     open_sides = [s for s in SIDES if walls[SIDES.index(s)] == '0']
-    fresh = [s for s in open_sides if 0 <= best + NEIGHBOUR[s] < 25 and best + NEIGHBOUR[s] + 1 not in sure_of]
-    ahead = [s for s in open_sides if s != came_from]
+    ahead = [s for s in open_sides if s != came_from]        # going back only out of a dead end
+    fresh = [s for s in ahead if 0 <= best + NEIGHBOUR[s] < 25 and best + NEIGHBOUR[s] + 1 not in sure_of]
     side = (fresh or ahead or open_sides)[0]
     if not move(side):
         print('the simulation ended')

@@ -19,8 +19,8 @@ MY_ROBOT_MODULES = ('fairis_tools.my_robot', 'fairis_tools.MyRobot', 'WebotsSim.
 
 def stand_in_names():
     """Top-level module names the stand-in folder provides."""
-    return sorted(f[:-3] if f.endswith('.py') else f for f in os.listdir(STAND_IN_DIR)
-                  if f.endswith('.py') or os.path.isfile(os.path.join(STAND_IN_DIR, f, '__init__.py')))
+    return sorted(f[:-3] if f.endswith('.py') else f for f in os.listdir(STAND_IN_DIR) if not f.startswith('_')
+                  and (f.endswith('.py') or os.path.isfile(os.path.join(STAND_IN_DIR, f, '__init__.py'))))
 
 
 class StandInFinder(importlib.abc.MetaPathFinder):

@@ -4,10 +4,6 @@ The node figures come from a maze.launch (rate:=0, no rviz) that the benchmark s
 port of its own and stops again: free-running (the simulator alone, read off /clock) and in
 lockstep with the wander controller driving it through RosRobot.
 """
-import os
-import signal
-import socket
-import subprocess
 import sys
 import threading
 import time
@@ -16,31 +12,21 @@ from lab4.common.command_line import Parser, positive_float
 from lab4.maze.benchmark import format_rows, in_process, measure, wander
 from lab4.maze.simulation import STEP_SECONDS
 from lab4.maze.world import MazeError, load_world
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('localhost', 0))
-        return s.getsockname()[1]
+from lab4.nodes.maze_launch import LaunchError, MazeLaunch
 
 
 def node_rows(world, sim_seconds, free_seconds):
-    import rosgraph
     import rospy
     from rosgraph_msgs.msg import Clock
 
     from lab4.nodes.robot import RosRobot
 
-    os.environ['ROS_MASTER_URI'] = 'http://localhost:%d' % free_port()
-    launch = subprocess.Popen(['roslaunch', 'lab4', 'maze.launch', 'world:=%s' % world, 'start:=index:0',
-                               'rate:=0', 'rviz:=false'], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL, start_new_session=True)
+    launch = MazeLaunch({'world': world, 'start': 'index:0', 'rate': 0, 'rviz': 'false'}, private_master=True)
     try:
-        deadline = time.time() + 30
-        while not rosgraph.is_master_online():     # init_node would warn while it retries
-            if time.time() > deadline:
-                sys.exit('error: the benchmark\'s maze.launch started no ROS master within 30 s')
-            time.sleep(0.2)
+        try:
+            launch.wait_for_master()
+        except LaunchError as err:
+            sys.exit('error: the benchmark\'s %s' % err)
         rospy.init_node('sim_benchmark', disable_signals=True)
         clocks = []
         lock = threading.Lock()
@@ -63,8 +49,7 @@ def node_rows(world, sim_seconds, free_seconds):
                      '%d collisions' % collisions))
         return rows
     finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        launch.wait()
+        launch.stop()
 
 
 def main(argv=None):

@@ -1,0 +1,118 @@
+"""`rosrun lab4 fairis` end to end in this process (the runner's main), on small controllers."""
+import csv
+import os
+
+import pytest
+
+from lab4.fairis.runner import parse_noise
+
+ROSBOT_DRIVE = '''
+from fairis_tools.my_robot import MyRobot
+import os, sys
+robot = MyRobot()
+robot.load_environment('../../worlds/Fall24/maze7.xml')
+robot.move_to_start()
+print('cwd', os.getcwd(), 'path0', sys.path[0], 'argv', sys.argv[0])
+robot.go_forward(10)
+while robot.experiment_supervisor.step(robot.timestep) != -1:
+    pass
+print('ended at', robot.experiment_supervisor.getTime())
+'''
+
+
+def controller(folder, text, name='ctrl.py'):
+    path = folder / name
+    path.write_text(text)
+    return str(path)
+
+
+def summary(out):
+    return out.strip().splitlines()[-1]
+
+
+def test_runs_in_its_folder_until_max_time(fairis, tmp_path):
+    folder = tmp_path / 'controllers' / 'drive'
+    folder.mkdir(parents=True)
+    status, out, err = fairis(controller(folder, ROSBOT_DRIVE), '--start', 'cell:23', '--max-time', '1.6')
+    assert status == 0 and err == ''
+    assert 'cwd %s path0 %s argv %s' % (folder, folder, folder / 'ctrl.py') in out
+    assert 'ended at 1.6' in out          # step returned -1 at --max-time
+    assert summary(out).startswith('fairis: ctrl.py returned (stopped at --max-time 1.6 s); simulated 1.60 s, '
+                                   'collisions 0, cells visited 2 of 25, wall ')
+    with open(tmp_path / 'run.csv') as f:
+        rows = list(csv.DictReader(f))
+    assert rows[0]['cell'] == '23' and rows[-1]['cell'] == '18' and float(rows[-1]['time_s']) == 1.6
+    assert float(rows[-1]['y']) == pytest.approx(-2.0 + (1.6 - 0.064) * 10 * 0.043, abs=1e-4)
+    assert os.getcwd() != str(folder)
+
+
+def test_a_controller_that_raises(fairis, tmp_path):
+    text = ('from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\n'
+            'def ratio(a, b):\n    return a / b\nrobot.step(320)\nprint(ratio(1, 0))\n')
+    status, out, err = fairis(controller(tmp_path, text))
+    assert status == 1
+    lines = err.splitlines()
+    assert lines[0] == 'Traceback (most recent call last):'
+    assert lines[1].startswith('  File "%s", line 6, in <module>' % (tmp_path / 'ctrl.py'))   # the runner's frames cut
+    assert 'in ratio' in err and lines[-1] == 'ZeroDivisionError: division by zero'
+    assert summary(out).startswith('fairis: ctrl.py raised ZeroDivisionError; simulated 0.35 s, collisions 0, ')
+
+
+def test_bad_input_is_one_line(fairis, tmp_path):
+    ok = controller(tmp_path, 'print(1)\n')
+    for args, message in (
+            ([str(tmp_path / 'missing.py')], 'error: controller %s: no such file' % (tmp_path / 'missing.py')),
+            ([ok, '--robot', 'nao'], "error: argument --robot: invalid choice: 'nao' (choose from 'auto', "
+                                     "'hambot', 'rosbot')"),
+            ([ok, '--world', 'nowhere'], "error: unknown world 'nowhere' (package worlds: task1, task2; or give "
+                                         "a FAIRIS .xml path)"),
+            ([ok, '--start', 'cell'], "error: --start must be random, cell:N or index:N, not 'cell'"),
+            ([ok, '--noise', 'lidar_sigma=x'], 'error: --noise lidar_sigma=x: expected a profile (default, noisy) '
+                                               'or K=V,.. with numbers'),
+            ([ok, '--rviz'], 'error: --rviz and --rate need --ros'),
+            ([ok, '--my-robot', 'nope.py'], 'error: --my-robot nope.py: no such file')):
+        status, out, err = fairis(*args)
+        assert (status, err) == (2, message + '\n'), args
+
+
+def test_a_world_that_cannot_be_found(fairis, tmp_path):
+    text = ('from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\n'
+            'try:\n    robot.load_environment("../../worlds/Fall24/maze3.xml")\nexcept Exception:\n'
+            '    print("caught")\n')
+    status, out, err = fairis(controller(tmp_path, text))
+    assert status == 2 and 'caught' not in out
+    assert err.startswith("error: load_environment('../../worlds/Fall24/maze3.xml'): no such file here")
+    assert len(err.splitlines()) == 1
+
+
+def test_figures_are_saved_and_show_returns(fairis, tmp_path):
+    text = ('import matplotlib.pyplot as plt\nplt.plot([0, 1], [1, 0])\nplt.show()\nplt.pause(10)\n'
+            'plt.figure()\nplt.plot([1, 2])\nprint("after show")\n')
+    status, out, err = fairis(controller(tmp_path, text))
+    assert status == 0 and 'after show' in out
+    for n in (1, 2):                       # the second was left open: saved at the end
+        assert (tmp_path / ('run_figure%d.png' % n)).stat().st_size > 1000
+    assert '2 figures: %s, %s' % (tmp_path / 'run_figure1.png', tmp_path / 'run_figure2.png') in out
+
+
+def test_a_controller_that_ignores_the_end_is_stopped(fairis, tmp_path):
+    text = ('from controller import Robot\nrobot = Robot()\nwhile True:\n    robot.step(32)\n')
+    status, out, err = fairis(controller(tmp_path, text), '--max-time', '0.32')
+    assert status == 0
+    assert 'went on stepping after the simulation had ended (stopped at --max-time 0.32 s)' in summary(out)
+
+
+def test_robot_choice_is_said(fairis, tmp_path):
+    text = 'from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\nrobot.set_left_motor_velocity(1)\n'
+    status, out, err = fairis(controller(tmp_path, text))
+    assert out.splitlines()[0] == ('fairis: ctrl.py on the HamBot (the controller uses set_left_motor_velocity), '
+                                   'in-process')
+    status, out, err = fairis(controller(tmp_path, text), '--robot', 'rosbot')
+    assert status == 1 and "has no attribute 'set_left_motor_velocity'" in err   # a RosBot has no such call
+
+
+def test_noise_arguments():
+    assert parse_noise('noisy') == 'noisy'
+    assert parse_noise('lidar_sigma=0.05, compass_sigma=1') == {'lidar_sigma': 0.05, 'compass_sigma': 1.0}
+    with pytest.raises(ValueError, match='unknown noise parameter'):
+        parse_noise('sigma=1')
