@@ -37,3 +37,19 @@ def lying_gps():
             x, y, z = super(LyingGps, self).get_gps()
             return x + 7.0, y - 3.0, z
     return LyingGps
+
+
+@pytest.fixture
+def fairis(capsys, tmp_path):
+    """fairis(*args) -> (exit status, stdout, stderr) of `rosrun lab4 fairis ARGS --log tmp/run.csv`,
+    run in this process (test/fairis, test/test_examples.py)."""
+    from lab4.fairis.runner import main
+
+    def run(*args):
+        try:
+            status = main(list(args) + ['--log', str(tmp_path / 'run.csv')])
+        except SystemExit as end:
+            status = end.code
+        out, err = capsys.readouterr()
+        return status, out, err
+    return run

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Remake the README's two rviz pictures (docs/images/localize_rviz.png, maze_rviz.png), headless:
-# each launch file runs with rviz on a private Xvfb display and master port, the screen is grabbed
-# with ImageMagick's import and scaled to 800 px wide. Usage: tools/docs_screenshots.sh [WS]
-# (sources WS/devel/setup.bash; localize.launch uses $LAB4_DATA_DIR/lab4.bag when it exists).
+# Remake the docs' rviz pictures (docs/images/localize_rviz.png, maze_rviz.png, fairis_rviz.png),
+# headless: each run has rviz on a private Xvfb display and master port, the screen is grabbed with
+# ImageMagick's import and scaled to 800 px wide. Usage: [LAB4_SHOTS="NAME ..."] tools/docs_screenshots.sh [WS]
+# (sources WS/devel/setup.bash; localize.launch uses $LAB4_DATA_DIR/lab4.bag when it exists;
+# LAB4_SHOTS picks some of the pictures, default all three).
 set -uo pipefail
 . "$(dirname "$0")/workspace.sh"
 set +u; . "$ws/devel/setup.bash"; set -u
@@ -26,11 +27,12 @@ finish() {
 }
 trap finish EXIT
 
-# shot NAME SECONDS roslaunch-args...: start the launch, wait, grab, stop it.
+# shot NAME SECONDS command...: start the command, wait, grab, stop it (SIGINT, as Ctrl-C).
 shot() {
   local name=$1 wait=$2
   shift 2
-  roslaunch -p "${ROS_MASTER_URI##*:}" lab4 "$@" >"$tmp/$name.log" 2>&1 &
+  case " ${LAB4_SHOTS:-localize_rviz maze_rviz fairis_rviz} " in *" $name "*) ;; *) return ;; esac
+  "$@" >"$tmp/$name.log" 2>&1 &
   launch_pid=$!
   sleep "$wait"
   import -window root "png24:$tmp/$name.png"
@@ -43,6 +45,10 @@ shot() {
 
 bag=()
 [ -f "$data/lab4.bag" ] && bag=(bag:="$data/lab4.bag" tags:="$data/tag_groundtruth.csv")
-shot localize_rviz 40 localize.launch "${bag[@]}" output:="$tmp/run.csv" rviz:=true
+port=${ROS_MASTER_URI##*:}
+shot localize_rviz 40 roslaunch -p "$port" lab4 localize.launch "${bag[@]}" output:="$tmp/run.csv" rviz:=true
 # rviz:=auto (DISPLAY is set): maze.launch does not start rviz for rviz:=true.
-shot maze_rviz 40 maze.launch task:=1 start:=cell:13 rate:=1
+shot maze_rviz 40 roslaunch -p "$port" lab4 maze.launch task:=1 start:=cell:13 rate:=1
+# A FAIRIS controller of the HamBot over the simulator node, in real time, halfway through its run.
+shot fairis_rviz 50 rosrun lab4 fairis "$pkg_dir/examples/hambot/lab4_task2.py" --ros --rviz --start cell:21 \
+  --log "$tmp/fairis.csv"

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from conftest import running
+from fairis_run import running
 from lab4.maze.robots import HAMBOT, ROSBOT
 
 

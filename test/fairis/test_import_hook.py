@@ -3,7 +3,7 @@ import sys
 
 import pytest
 
-from conftest import running
+from fairis_run import running
 from lab4.fairis.import_hook import STAND_IN_DIR, StandIns, stand_in_names
 
 
