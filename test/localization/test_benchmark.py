@@ -12,7 +12,7 @@ def test_benchmark_on_the_synthetic_bag(capsys):
                  '--cell', '0.2', '--heading-bins', '18']) == 0
     out = capsys.readouterr().out
     assert 'resolution 0.2 m / 20 deg: 50 x 40 x 18 = 36000 states' in out
-    for phrase in ('read', 'motion', 'measurement', 'steps/s', 'peak memory', 'filter median',
+    for phrase in ('read', 'motion', 'measurement', 'steps/s', 'peak memory', 'predictive (prior) median', 'posterior median',
                    'odometry alone median'):
         assert phrase in out
     assert out.count('resolution') == 1

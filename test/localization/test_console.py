@@ -4,7 +4,7 @@ import pytest
 
 from lab4.localization.bag_reader import BagStream, OdomEvent, TagEvent
 from lab4.localization.console import COLUMNS, id_ranges, problem_line, step_line, summary_line
-from lab4.localization.grid_filter import Step
+from lab4.localization.grid_filter import ResidualSummary, Step
 
 
 def test_step_line_is_parseable():
@@ -24,10 +24,13 @@ def test_step_line_is_parseable():
 def test_summary_line():
     counts = dict(steps=10, motion=4, measurement=6, detections=9, unknown_tags=2,
                   no_known_tag=1, collapsed=0)
-    line = summary_line(counts, ((0.05, 0.2), (0.2, 0.4)), 1.5)
+    residuals = ResidualSummary((0.05, 0.2), (0.08, 0.3), (0.2, 0.4))
+    line = summary_line(counts, residuals, 1.5)
     assert line.startswith('# summary: 10 steps (4 motion, 6 measurement)')
     assert '2 unknown tag ids skipped' in line and 'wall 1.50 s' in line
-    assert 'INTERRUPTED' in summary_line(counts, ((0.05, 0.2), (0.2, 0.4)), 1.5, True)
+    assert ('residual median 0.050 m p95 0.200 m, predictive median 0.080 m p95 0.300 m '
+            '(odometry alone 0.200 / 0.400 m)') in line
+    assert 'INTERRUPTED' in summary_line(counts, residuals, 1.5, True)
 
 
 def test_id_ranges():

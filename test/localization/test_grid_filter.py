@@ -184,9 +184,15 @@ def test_lab4_every_array_is_a_measurement_step(lab4_runs):
 
 def test_lab4_filter_beats_odometry(lab4_runs):
     runs, _ = lab4_runs
-    (filter_median, filter_p95), (odom_median, odom_p95) = runs['known'][1].summary()
+    summary = runs['known'][1].summary()
+    (filter_median, filter_p95), (odom_median, odom_p95) = summary.posterior, summary.odometry
     assert filter_median < 0.5 * odom_median
     assert filter_p95 < odom_p95
+    # The prior has not seen the detection it is scored on: it cannot fit it better than the
+    # posterior does, but must still beat odometry alone.
+    predictive_median, predictive_p95 = summary.predictive
+    assert filter_median < predictive_median < 0.5 * odom_median
+    assert predictive_p95 < odom_p95
 
 
 def test_lab4_global_mode_joins_known_start_trajectory(lab4_runs):

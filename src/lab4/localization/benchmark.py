@@ -51,7 +51,7 @@ def report(figures, read_seconds):
     g, c, s = figures['grid'], figures['counts'], figures['seconds']
     total = read_seconds + figures['run']
     other = figures['run'] - s['motion'] - s['measurement']
-    (fm, fp), (om, op) = figures['residuals']
+    (fm, fp), (pm, pp), (om, op) = figures['residuals']
     return '\n'.join([
         'resolution %g m / %g deg: %d x %d x %d = %d states'
         % (g.cell, 360.0 / g.nk, g.nx, g.ny, g.nk, g.size),
@@ -61,9 +61,10 @@ def report(figures, read_seconds):
         '  steps %d (%d motion, %d measurement): %.0f steps/s'
         % (c['steps'], c['motion'], c['measurement'], c['steps'] / figures['run']),
         '  peak memory %.0f MB (max RSS so far)' % figures['memory'],
-        '  tag reprojection residual: filter median %.3f m p95 %.3f m; odometry alone median '
-        '%.3f m p95 %.3f m (%d detections, %d unknown ids, %d collapsed)'
-        % (fm, fp, om, op, c['detections'], c['unknown_tags'], c['collapsed'])])
+        '  tag reprojection residual: predictive (prior) median %.3f m p95 %.3f m; posterior '
+        'median %.3f m p95 %.3f m; odometry alone median %.3f m p95 %.3f m (%d detections, '
+        '%d unknown ids, %d collapsed)'
+        % (pm, pp, fm, fp, om, op, c['detections'], c['unknown_tags'], c['collapsed'])])
 
 
 def main(argv=None):

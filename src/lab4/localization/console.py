@@ -23,15 +23,16 @@ def step_line(step):
 
 
 def summary_line(counts, residuals, wall, interrupted=False):
-    """The last line: step counts, skips, tag reprojection residuals, wall time."""
-    (fm, fp), (om, op) = residuals
+    """The last line: step counts, skips, tag reprojection residuals (a ResidualSummary), wall
+    time."""
+    (fm, fp), (pm, pp), (om, op) = residuals
     return ('# summary: %s%d steps (%d motion, %d measurement), %d detections used, '
             '%d unknown tag ids skipped, %d arrays without a known tag, %d collapsed '
-            'measurements skipped; residual median %.3f m p95 %.3f m (odometry alone %.3f / '
-            '%.3f m); wall %.2f s' % (
+            'measurements skipped; residual median %.3f m p95 %.3f m, predictive median %.3f m '
+            'p95 %.3f m (odometry alone %.3f / %.3f m); wall %.2f s' % (
                 'INTERRUPTED after ' if interrupted else '', counts['steps'], counts['motion'],
                 counts['measurement'], counts['detections'], counts['unknown_tags'],
-                counts['no_known_tag'], counts['collapsed'], fm, fp, om, op, wall))
+                counts['no_known_tag'], counts['collapsed'], fm, fp, pm, pp, om, op, wall))
 
 
 def id_ranges(ids):

@@ -40,8 +40,11 @@ ESTIMATES = ('mean', 'cell')
 # kind: 'motion' or 'measurement'; stamp: s; index: 1-based (i, j, k) of the most likely cell;
 # pose: (x, y, theta) world estimate; probability: of the most likely cell; odom: (x, y, yaw) as
 # in /odom; odom_world: odometry alone in the world (start (+) odom); detections: the robot-frame
-# (id, x, y, z) of a measurement step, None for a motion step.
-Step = namedtuple('Step', 'kind stamp index pose probability odom odom_world detections')
+# (id, x, y, z) of a measurement step, None for a motion step; prior: the world estimate of a
+# measurement step's prior (the belief before this step's detections were scored), None for a
+# motion step.
+Step = namedtuple('Step', 'kind stamp index pose probability odom odom_world detections prior',
+                  defaults=(None,))
 
 
 def _gaussian(values, centre, sigma):
@@ -137,10 +140,11 @@ class GridFilter(object):
         had no known tag or was skipped by the collapse guard."""
         started = time.perf_counter()
         try:
+            prior = self.estimate()[1]
             updated = self._update(stamp, detections)
         finally:
             self.seconds['measurement'] += time.perf_counter() - started
-        return self._step('measurement', stamp, tuple(detections)) if updated else None
+        return self._step('measurement', stamp, tuple(detections), prior) if updated else None
 
     def _update(self, stamp, detections):
         """Score `detections` into the belief; False when it had no known tag or collapsed."""
@@ -217,26 +221,34 @@ class GridFilter(object):
         # einsum's summing loop is several times faster than sum(axis=2) on the innermost axis.
         return np.einsum('ijk->ij', self.belief)
 
-    def _step(self, kind, stamp, detections):
+    def _step(self, kind, stamp, detections, prior=None):
         self.counts['steps'] += 1
         index, pose, probability = self.estimate()
         return Step(kind, stamp, index, pose, probability, self.odom,
-                    compose(self.start, self.odom), detections)
+                    compose(self.start, self.odom), detections, prior)
+
+
+# (median, p95) tag reprojection residuals (m) of the posterior estimate (which has already
+# used the detection it scores), of the prior estimate (predictive: each detection scored before
+# its own update, the honest figure) and of odometry alone.
+ResidualSummary = namedtuple('ResidualSummary', 'posterior predictive odometry')
 
 
 class Residuals(object):
-    """Tag reprojection residuals of the measurement steps, for the estimate and for odometry."""
+    """Tag reprojection residuals of the measurement steps: for the estimate after the step
+    (posterior), before it (predictive) and for odometry alone."""
 
     def __init__(self, tags):
         self.tags = tags
-        self.filter = []
+        self.posterior = []
+        self.predictive = []
         self.odometry = []
 
     def add(self, step):
         if step.detections is not None:
-            self.filter.extend(reprojection_residuals(step.pose, step.detections, self.tags))
-            self.odometry.extend(
-                reprojection_residuals(step.odom_world, step.detections, self.tags))
+            for values, pose in ((self.posterior, step.pose), (self.predictive, step.prior),
+                                 (self.odometry, step.odom_world)):
+                values.extend(reprojection_residuals(pose, step.detections, self.tags))
 
     @staticmethod
     def _stats(values):
@@ -245,5 +257,6 @@ class Residuals(object):
         return float(np.median(values)), float(np.percentile(values, 95))
 
     def summary(self):
-        """((median, p95) of the filter, (median, p95) of odometry alone), metres."""
-        return self._stats(self.filter), self._stats(self.odometry)
+        """ResidualSummary of (median, p95) pairs, metres."""
+        return ResidualSummary(*(self._stats(v) for v in
+                                 (self.posterior, self.predictive, self.odometry)))
