@@ -3,7 +3,9 @@
 # Angles are in degrees here; the node converts them.
 
 # Grid: x_min..x_max by y_min..y_max metres in `cell` squares, `heading_bins` heading bins
-# (bin k centred at k * 360 / heading_bins degrees).
+# (printed bin k, 1-based, centred at (k - 1) * 360 / heading_bins degrees; inside the filter
+# each state also keeps its heading within its bin). localize.launch's cell:= and
+# heading_bins:= set these two.
 x_min: 0.0
 x_max: 10.0
 y_min: 0.0
@@ -20,10 +22,12 @@ initial_sigma_xy: 0.05
 initial_sigma_theta_deg: 5.0
 
 # Motion: accumulated odometry moves the belief once it reaches translation_step metres or
-# rotation_step degrees (kept below one cell / one bin so one 3-tap pass carries it). Noise:
-# translation_noise metres of standard deviation per noise_distance driven, rotation_noise
-# degrees per noise_angle turned, drift_noise degrees of heading per noise_distance driven;
-# variances grow linearly with the motion.
+# rotation_step degrees. Noise: translation_noise metres of standard deviation per
+# noise_distance driven, rotation_noise degrees per noise_angle turned, drift_noise degrees of
+# heading per noise_distance driven; variances grow linearly with the motion. These are the
+# seed's values: calibrated on lab4.bag alone the noise comes out far tighter (lab4.bag's
+# odometry is good) and then fails a robot whose heading drifts 7 deg/m (docs/localization.md,
+# "Calibration").
 translation_step: 0.06
 rotation_step_deg: 7.0
 translation_noise: 0.05
@@ -34,15 +38,28 @@ drift_noise_deg: 1.0
 
 # Measurement: Gaussian range and bearing noise of a tag detection, and the outlier probability
 # floor of each factor (0 = pure Gaussian; the collapse guard then may have to skip outliers).
-range_noise: 0.05
-bearing_noise_deg: 5.0
+# range_noise and bearing_noise_deg are calibrated on lab4.bag (`rosrun lab4 calibrate --fit
+# range_noise,bearing_noise_deg`); the seed's starting values were 0.05 m and 5 deg.
+range_noise: 0.05946
+bearing_noise_deg: 0.8105
 outlier_probability: 0.001
 # Mass spread evenly over the grid after each measurement (recovery from a wrong lock).
 belief_floor: 1.0e-6
 
-# Reported pose: mean (probability-weighted mean of the 3x3x3 states around the most likely
-# one) or cell (centre of the most likely cell).
+# The filter's grid reaches `margin` metres beyond the area above on every side, so belief that
+# drifts past the edge is not piled up in the edge cells (printed cells stay inside the area).
+margin: 1.0
+# Sparse belief: each step works on the box of states holding at least active_threshold times
+# the most likely state's probability, plus active_margin metres; 0 = the dense filter (every
+# state, every step: same result, far slower).
+active_threshold: 1.0e-6
+active_margin: 0.2
+
+# Reported pose: mean (probability-weighted mean of the states within estimate_window metres,
+# at least one cell, and one heading bin of the most likely one) or cell (the most likely
+# state: its cell's centre and its own heading).
 estimate: mean
+estimate_window: 0.2
 
 # Bag topics.
 odom_topic: /odom

@@ -8,6 +8,12 @@
   <arg name="rate" default="0"/>
   <!-- auto: rviz when a display is available. -->
   <arg name="rviz" default="auto"/>
+  <!-- The filter's resolution: cell size (m) and heading bins (the assignment's 10 cm, 36). -->
+  <arg name="cell" default="0.1"/>
+  <arg name="heading_bins" default="36"/>
+  <!-- A parameter file loaded after config/localize.yaml and the args above, e.g. what
+       `rosrun lab4 calibrate` wrote; empty = none. -->
+  <arg name="params" default=""/>
   <!-- With rviz the node stays up after the bag, while rviz runs, so the final state stays on
        screen: closing rviz ends the run. -->
   <!-- arg() turns "true"/"false" into booleans, hence str().lower(). -->
@@ -18,6 +24,9 @@
   <node pkg="lab4" type="grid_localization" name="grid_localization" output="screen"
         required="true">
     <rosparam command="load" file="$(find lab4)/config/localize.yaml"/>
+    <param name="cell" value="$(arg cell)"/>
+    <param name="heading_bins" value="$(arg heading_bins)"/>
+    <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
     <param name="bag" value="$(arg bag)"/>
     <param name="tags" value="$(arg tags)"/>
     <param name="output" value="$(arg output)"/>

@@ -1,21 +1,46 @@
 import os
 
 from lab4.common.paths import PKG_DIR
-from lab4.localization.benchmark import main
+import pytest
 
+from lab4.localization.benchmark import main
 
 
 def test_benchmark_on_the_synthetic_bag(capsys):
     data = os.path.join(PKG_DIR, 'data')
     assert main(['--bag', os.path.join(data, 'synthetic.bag'),
                  '--tags', os.path.join(data, 'synthetic_tags.csv'),
-                 '--cell', '0.2', '--heading-bins', '18']) == 0
+                 '--cell', '0.2', '--heading-bins', '18', '--particles', '200']) == 0
     out = capsys.readouterr().out
     assert 'resolution 0.2 m / 20 deg: 50 x 40 x 18 = 36000 states' in out
-    for phrase in ('read', 'motion', 'measurement', 'steps/s', 'peak memory', 'predictive (prior) median', 'posterior median',
-                   'odometry alone median'):
-        assert phrase in out
     assert out.count('resolution') == 1
+    # Known start, global mode and the particle filter, each with its figures.
+    blocks = out.split('known start:')[1].split('global mode:')
+    blocks = [blocks[0]] + blocks[1].split('particle filter, 200 particles')
+    assert len(blocks) == 3
+    for block in blocks:
+        for phrase in ('motion', 'measurement', 'filter', 'steps/s', 'peak memory',
+                       'predictive (prior) median', 'posterior median', 'odometry alone median'):
+            assert phrase in block
+    assert blocks[0].count('active box') == blocks[1].count('active box') == 1
+    assert 'active box' not in blocks[2]
+
+
+def test_benchmark_one_mode_no_particles(capsys):
+    data = os.path.join(PKG_DIR, 'data')
+    assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                 '--tags', os.path.join(data, 'synthetic_tags.csv'), '--cell', '0.2',
+                 '--heading-bins', '18', '--initial-pose', 'unknown', '--particles', '0']) == 0
+    out = capsys.readouterr().out
+    assert 'global mode:' in out and 'known start' not in out and 'particle' not in out
+
+
+def test_benchmark_unknown_flag_is_one_line(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(['--cells', '0.1'])
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: unrecognized arguments: --cells 0.1']
 
 
 def test_benchmark_bad_input(tmp_path, capsys):
@@ -26,7 +51,8 @@ def test_benchmark_bad_input(tmp_path, capsys):
 
 def test_benchmark_without_the_course_data_says_where_it_goes(tmp_path, capsys, monkeypatch):
     import lab4.localization.benchmark as benchmark
-    monkeypatch.setattr(benchmark, 'package_path', lambda *parts: os.path.join(str(tmp_path), *parts))
+    import lab4.localization.settings as settings
+    monkeypatch.setattr(settings, 'package_path', lambda *parts: os.path.join(str(tmp_path), *parts))
     monkeypatch.setenv('LAB4_DATA_DIR', str(tmp_path / 'nowhere'))
     assert benchmark.main([]) == 2
     err = capsys.readouterr().err.strip().splitlines()

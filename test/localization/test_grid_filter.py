@@ -5,10 +5,12 @@ import numpy as np
 import pytest
 
 from lab4.common.paths import PKG_DIR
-from lab4.common.pose2d import compose
+from lab4.common.pose2d import between, compose
 from lab4.localization.bag_reader import read_bag
 from lab4.localization.grid import Grid, GridError
+from lab4.localization.bag_reader import OdomEvent, TagEvent
 from lab4.localization.grid_filter import GridFilter, Residuals
+from lab4.localization.settings import filter_arguments, load_defaults, make_grid
 from lab4.localization.tag_map import load_tags
 from lab4.localization.trajectory_score import TRUTH_COLUMNS, position_error, read_columns
 
@@ -33,28 +35,39 @@ def test_known_start_prior_is_the_start_cell(grid):
     index, pose, probability = f.estimate()
     assert index == (17, 2, 10)
     assert pose == pytest.approx(START, abs=1e-6)
-    assert float(f.belief.sum()) == pytest.approx(1.0, abs=1e-5)
+    assert float(f.belief.sum(dtype=np.float64)) == pytest.approx(1.0, abs=1e-5)
+    # The filter's grid is the reported one with a 1 m margin: 10 cells more on each side.
+    assert f.states.shape == (120, 100, 36) and f.belief.shape == f.states.shape
 
 
-def test_known_start_prior_wraps_around_heading_zero(grid):
-    f = GridFilter(grid, TAGS, start=(1.65, 0.15, 0.0))
-    assert f.estimate()[0] == (17, 2, 1)
-    per_bin = f.belief.sum(axis=(0, 1), dtype=np.float64)
-    assert per_bin[35] == pytest.approx(per_bin[1], rel=1e-5) and per_bin[35] > 0.05
+@pytest.mark.parametrize('degrees, bin_', [(0.0, 1), (-3.0, 1), (357.0, 1), (4.9, 1),
+                                           (5.1, 2), (181.0, 19)])
+def test_known_start_heading_is_kept_exactly_and_binned_near_zero(grid, degrees, bin_):
+    # The heading within a bin is kept (bins are centred on k x 10 degrees + the start's own
+    # offset), so the estimate is the start heading itself, whichever bin prints.
+    f = GridFilter(grid, TAGS, start=(1.65, 0.15, math.radians(degrees)))
+    index, pose, _ = f.estimate()
+    assert index[2] == bin_
+    assert math.remainder(pose[2] - math.radians(degrees), 2 * math.pi) == \
+        pytest.approx(0.0, abs=1e-9)
 
 
 def test_belief_floor_keeps_every_state_reachable(grid):
     # Without the outlier floor most states score 0; belief_floor puts them back at floor / size.
     f = GridFilter(grid, TAGS, outlier_probability=0.0, belief_floor=1e-6)
     assert f.measurement(1.0, seen_from(START, [1, 2])) is not None
-    assert float(f.belief.min()) == pytest.approx(1e-6 / grid.size, rel=1e-3)
+    assert float(f.belief.min()) == pytest.approx(1e-6 / f.states.size, rel=1e-3)
     assert float(f.belief.sum(dtype=np.float64)) == pytest.approx(1.0, abs=1e-5)
 
 
-def test_unknown_start_is_uniform(grid):
+def test_unknown_start_is_uniform_over_the_reported_area(grid):
     f = GridFilter(grid, TAGS, initial_pose='unknown')
-    assert float(f.belief.max()) == pytest.approx(1.0 / grid.size)
-    assert float(f.belief.min()) == pytest.approx(1.0 / grid.size)
+    inside = f.belief[f.pad:f.pad + grid.nx, f.pad:f.pad + grid.ny]
+    assert float(inside.max()) == pytest.approx(1.0 / grid.size)
+    assert float(inside.min()) == pytest.approx(1.0 / grid.size)
+    assert float(f.belief.sum(dtype=np.float64)) == pytest.approx(1.0, abs=1e-5)
+    assert f.belief_xy().shape == (grid.nx, grid.ny)
+    assert float(f.belief_xy().sum()) == pytest.approx(1.0, abs=1e-5)
 
 
 def test_start_outside_the_grid(grid):
@@ -86,7 +99,7 @@ def test_measurement_is_scored_at_the_pending_pose(grid):
     assert f.odometry(1.0, *pending) is None
     step = f.measurement(1.1, seen_from(truth, [1, 2, 3]))
     assert step.kind == 'measurement'
-    assert np.unravel_index(f.belief.argmax(), grid.shape) == tuple(grid.index(*origin))
+    assert np.unravel_index(f.belief.argmax(), f.states.shape) == tuple(f.states.index(*origin))
     assert step.index == tuple(int(v) for v in grid.one_based(*grid.index(*truth)))
     assert math.hypot(step.pose[0] - truth[0], step.pose[1] - truth[1]) < 0.05
     assert abs(math.remainder(step.pose[2] - truth[2], 2 * math.pi)) < math.radians(5)
@@ -161,8 +174,9 @@ def lab4_runs(lab4_bag, course_data):
     stream = read_bag(lab4_bag)
     tags = load_tags(os.path.join(course_data, 'tag_groundtruth.csv'))
     runs = {}
+    params = load_defaults()
     for mode in ('known', 'unknown'):
-        f = GridFilter(Grid(), tags, initial_pose=mode)
+        f = GridFilter(make_grid(params), tags, initial_pose=mode, **filter_arguments(params))
         residuals = Residuals(tags)
         steps = []
         for step in f.run(stream.events):
@@ -193,6 +207,8 @@ def test_lab4_filter_beats_odometry(lab4_runs):
     predictive_median, predictive_p95 = summary.predictive
     assert filter_median < predictive_median < 0.5 * odom_median
     assert predictive_p95 < odom_p95
+    # Issue 12: the predictive residual at least 25 % below the 0.066 m of the filter before it.
+    assert predictive_median < 0.75 * 0.066
 
 
 def test_lab4_global_mode_joins_known_start_trajectory(lab4_runs):
@@ -213,12 +229,107 @@ def test_synthetic_bag_tracks_the_truth():
         pytest.skip('no synthetic bag in data/')
     tags = load_tags(os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv'))
     truth = read_columns(truth_csv, TRUTH_COLUMNS)
-    steps = list(GridFilter(Grid(), tags).run(read_bag(bag).events))
+    params = load_defaults()
+    steps = list(GridFilter(make_grid(params), tags, **filter_arguments(params)).run(
+        read_bag(bag).events))
     estimate = {'stamp': np.array([s.stamp for s in steps]),
                 'x': np.array([s.pose[0] for s in steps]),
                 'y': np.array([s.pose[1] for s in steps])}
     inside, errors, _ = position_error(estimate, truth)
     assert inside.all()
-    # Issue 4's bounds (the rostest asserts them again on the node's published estimates).
-    assert np.median(errors) <= 0.10
-    assert np.percentile(errors, 95) <= 0.25
+    # Issue 12's bounds at the default resolution (the rostest asserts issue 4's looser ones
+    # again on the node's published estimates).
+    assert np.median(errors) < 0.06
+    assert errors.max() < 0.30
+
+
+def drive(path, odometry_turn, tags, tag_every=5):
+    """Events of a robot at the world poses `path` (from the start pose) whose odometry turns
+    `odometry_turn` rad per step more than it does, seeing `tags` (exactly) every tag_every-th
+    pose."""
+    events = []
+    odom_heading = 0.0
+    odom = (0.0, 0.0, 0.0)
+    for n, pose in enumerate(path):
+        if n:
+            dx, dy, dtheta = between(path[n - 1], pose)
+            odom_heading = odom[2] + dtheta + odometry_turn
+            c, s = math.cos(odom[2]), math.sin(odom[2])
+            odom = (odom[0] + c * dx - s * dy, odom[1] + s * dx + c * dy, odom_heading)
+        events.append(OdomEvent(float(n), odom[0], odom[1], odom[2]))
+        if n % tag_every == tag_every - 1:
+            events.append(TagEvent(n + 0.5, seen_from(pose, tags)))
+    return events
+
+
+def test_edge_does_not_hold_the_estimate_when_odometry_drifts_out(grid):
+    # The robot drives east 0.25 m from the bottom edge of the area (row 3); its odometry turns
+    # right, out of the area, by 2 degrees per 5 cm. The tags keep it inside: the printed row
+    # must never be the edge row 1 (a wall at the edge used to hold belief there), and the
+    # estimate follows the truth while odometry alone leaves the area.
+    path = [(1.0 + 0.05 * n, 0.25, 0.0) for n in range(100)]
+    start = path[0]
+    events = drive(path, math.radians(-2.0), [1, 3])
+    f = GridFilter(grid, TAGS, **dict(filter_arguments(load_defaults()), start=start))
+    steps = list(f.run(events))
+    assert compose(start, steps[-1].odom)[1] < -1.0
+    assert min(s.index[1] for s in steps) >= 2
+    last = steps[-1].pose
+    assert math.hypot(last[0] - path[-1][0], last[1] - path[-1][1]) < 0.1
+
+
+def test_an_estimate_in_the_margin_prints_the_edge_cell(grid):
+    # Known start at the bottom edge facing -y, then 0.4 m of odometry and no tag: the belief
+    # moves into the margin (y = -0.25) and keeps its shape; the printed row is the edge row.
+    f = GridFilter(grid, TAGS, start=(5.05, 0.15, -math.pi / 2))
+    step = f.odometry(1.0, 0.4, 0.0, 0.0)
+    assert step.pose[1] == pytest.approx(-0.25, abs=0.02)
+    assert step.index[:2] == (51, 1)
+    assert float(f.belief.sum(dtype=np.float64)) == pytest.approx(1.0, abs=1e-5)
+
+
+def test_belief_that_drives_off_the_whole_grid_restarts_global(grid):
+    warnings = []
+    f = GridFilter(grid, TAGS, start=(5.05, 0.15, -math.pi / 2), translation_noise=0.0,
+                   warn=warnings.append)
+    f.odometry(1.0, 3.0, 0.0, 0.0)   # 3 m south, far past the 1 m margin
+    assert f.counts['left_grid'] == 1 and 'drove off the grid' in warnings[0]
+    assert float(f.belief.sum(dtype=np.float64)) == pytest.approx(1.0, abs=1e-5)
+    assert float(f.belief_xy().max()) == pytest.approx(float(f.belief_xy().min()), rel=1e-5)
+
+
+def _series(localizer, events):
+    return [(s.index, s.pose, s.probability) for s in localizer.run(events)]
+
+
+def test_sparse_steps_equal_the_dense_filter_on_the_synthetic_bag():
+    # The box (active_threshold 1e-6) against every state of the grid (0): the same printed
+    # cells at every step, poses within 1 mm and 0.05 degrees, probabilities within 1e-4.
+    # Whole bag at 20 cm / 20 degrees, and its first 40 s at the default resolution.
+    tags = load_tags(os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv'))
+    events = read_bag(os.path.join(PKG_DIR, 'data', 'synthetic.bag')).events
+    params = load_defaults()
+    first = events[0].stamp
+    for cell, bins, until in ((0.2, 18, math.inf), (0.1, 36, 40.0)):
+        chosen = [e for e in events if e.stamp - first < until]
+        p = dict(params, cell=cell, heading_bins=bins)
+        sparse = GridFilter(make_grid(p), tags, **filter_arguments(p))
+        dense = GridFilter(make_grid(p), tags, **dict(filter_arguments(p), active_threshold=0.0))
+        a, b = _series(sparse, chosen), _series(dense, chosen)
+        assert len(a) == len(b) > 100
+        assert [s[0] for s in a] == [s[0] for s in b]
+        for (_, pa, qa), (_, pb, qb) in zip(a, b):
+            assert math.hypot(pa[0] - pb[0], pa[1] - pb[1]) < 1e-3
+            assert abs(math.remainder(pa[2] - pb[2], 2 * math.pi)) < math.radians(0.05)
+            assert abs(qa - qb) < 1e-4
+        assert dense.state.full and sparse.largest_box < 0.1 * sparse.states.size
+
+
+def test_global_mode_starts_on_the_whole_area_then_shrinks_to_the_support(grid):
+    f = GridFilter(grid, TAGS, initial_pose='unknown')
+    assert f.state.excess.size == grid.size
+    truth = (4.05, 3.05, math.radians(30))
+    for n in range(3):
+        f.measurement(float(n), seen_from(truth, [1, 2, 3]))
+    assert f.state.excess.size < 0.01 * grid.size
+    assert math.hypot(f.estimate()[1][0] - truth[0], f.estimate()[1][1] - truth[1]) < 0.05

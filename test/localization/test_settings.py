@@ -4,8 +4,8 @@ import pytest
 
 from lab4.localization.grid_filter import GridFilter
 from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
-                                        load_defaults, make_grid, non_negative, optional_number,
-                                        rviz_choice)
+                                        load_defaults, load_params, make_grid, non_negative,
+                                        optional_number, rviz_choice)
 
 
 def test_defaults_are_the_spec_values():
@@ -14,8 +14,9 @@ def test_defaults_are_the_spec_values():
     assert (grid.nx, grid.ny, grid.nk, grid.cell) == (100, 80, 36, 0.1)
     args = filter_arguments(params)
     assert args['start'] == pytest.approx((1.65, 0.15, math.radians(90)))
-    assert args['range_noise'] == 0.05
-    assert args['bearing_noise'] == pytest.approx(math.radians(5))
+    # The measurement noise is lab4.bag's, calibrated (issue 12); the motion noise the seed's.
+    assert 0.03 < args['range_noise'] < 0.1
+    assert math.radians(0.3) < args['bearing_noise'] < math.radians(3.0)
     assert args['translation_noise'] == 0.05
     assert args['rotation_noise'] == pytest.approx(math.radians(5))
     GridFilter(grid, {1: (1.0, 1.0, 0.0)}, **args)   # every argument is one the filter takes
@@ -75,3 +76,26 @@ def test_missing_default_bag_falls_back_to_the_synthetic_bag(tmp_path):
     assert choose_inputs('/elsewhere.bag', tags, *args) == ('/elsewhere.bag', tags, None)
     (tmp_path / 'lab4.bag').write_bytes(b'')
     assert choose_inputs(default, tags, *args) == (default, tags, None)
+
+
+def test_a_parameter_file_goes_over_the_config(tmp_path):
+    extra = tmp_path / 'calibrated.yaml'
+    extra.write_text('# fitted\nrange_noise: 0.07\nbearing_noise_deg: 1.5\n')
+    params = load_params(str(extra))
+    assert params['range_noise'] == 0.07 and params['bearing_noise_deg'] == 1.5
+    assert params['cell'] == load_defaults()['cell']
+    assert load_params(None) == load_defaults()
+
+
+@pytest.mark.parametrize('text, message', [
+    ('bearing_noise: 1.5\n', 'unknown parameter bearing_noise'),
+    ('[1, 2]\n', 'holds no name: value pairs'),
+    ('a: [\n', 'is not YAML'),
+])
+def test_bad_parameter_files(tmp_path, text, message):
+    extra = tmp_path / 'bad.yaml'
+    extra.write_text(text)
+    with pytest.raises(SettingsError, match=message):
+        load_params(str(extra))
+    with pytest.raises(SettingsError, match='cannot read parameter file'):
+        load_params(str(tmp_path / 'missing.yaml'))

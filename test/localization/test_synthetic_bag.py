@@ -174,7 +174,8 @@ def test_detect_camera_frame_is_inverse_of_camera2robot():
     settings = sb.DEFAULTS._replace(range_noise=0.0, bearing_noise=0.0, miss=0.0)
     ids, xyz = np.array([7]), np.array([[3.0, 1.0, 0.4]])
     # Robot at (1, 1) facing +x: the tag is 2 m straight ahead, 0.15 m above the camera.
-    ((tag_id, cx, cy, cz),) = sb.detect((1.0, 1.0, 0.0), ids, xyz, settings, np.random.default_rng(0))
+    ((tag_id, cx, cy, cz),) = sb.detect((1.0, 1.0, 0.0), ids, xyz, settings, np.random.default_rng(0),
+                                       np.random.default_rng(1))
     assert tag_id == 7
     assert camera2Robot(cx, cy, cz) == pytest.approx((2.0, 0.0, 0.15), abs=0.05)
     assert (cx, cz) == pytest.approx((0.0, 2.0), abs=1e-9)

@@ -35,7 +35,7 @@ def test_hand_computed_figures(files, capsys):
     assert ts.main(list(files)) == 0
     out = capsys.readouterr()
     # median (0.1 + 0.3) / 2; p95 at rank 0.95 * 3 = 2.85: 0.3 + 0.85 * (0.4 - 0.3)
-    assert out.out == ('median=0.200 p95=0.385 max=0.400 heading_median_deg=10.0 '
+    assert out.out == ('median=0.200 p95=0.385 max=0.400 heading_median_deg=10.0 cell=25.0% '
                        'cell_or_neighbour=50.0%\n')
     assert '1 outside' in out.err
 

@@ -213,3 +213,25 @@ def test_linger_without_a_watched_node_spins_until_shutdown(node_module, monkeyp
     assert capsys.readouterr().out.splitlines()[-1] == ('# done; still publishing for rviz '
                                                         '(Ctrl-C to quit)')
 
+
+
+def test_resolution_parameters_set_the_grid(node_module, monkeypatch, tiny, capsys):
+    # localize.launch's cell:= and heading_bins:= are these two parameters.
+    assert _run(node_module, monkeypatch, dict(tiny, cell=0.2, heading_bins=18)) == 0
+    out = capsys.readouterr().out
+    assert 'Grid(x 0..10, y 0..8, cell 0.2 m, 18 heading bins: 50 x 40 x 18)' in out
+    ks = [int(line.split()[4]) for line in out.splitlines()
+          if line.startswith(('motion ', 'measurement '))]
+    assert ks and max(ks) <= 18
+
+
+@pytest.mark.parametrize('params, message', [
+    (dict(bearing_noise=1.0), 'error: ~bearing_noise is not a grid_localization parameter '
+                              '(config/localize.yaml lists them)'),
+    (dict(heading_bins='many'), "error: parameter heading_bins must be an integer, got 'many'"),
+    (dict(cell='big'), "error: parameter cell must be a finite number, got 'big'"),
+])
+def test_bad_or_unknown_parameters_are_one_error_line(node_module, monkeypatch, tiny, capsys,
+                                                      params, message):
+    assert _run(node_module, monkeypatch, dict(tiny, **params)) == 2
+    assert capsys.readouterr().err.splitlines() == [message]

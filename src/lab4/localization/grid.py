@@ -67,6 +67,12 @@ class Grid(object):
                 % (self.x_min, self.x_max, self.y_min, self.y_max, self.cell, self.nk,
                    self.nx, self.ny, self.nk))
 
+    def padded(self, cells):
+        """This grid with `cells` more cells on each side in x and y (same cell and bins)."""
+        pad = cells * self.cell
+        return Grid(self.x_min - pad, self.x_max + pad, self.y_min - pad, self.y_max + pad,
+                    self.cell, self.nk)
+
     def contains(self, x, y):
         """True where (x, y) lies inside the grid's extent (vectorised)."""
         x = np.asarray(x)

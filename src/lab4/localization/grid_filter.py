@@ -1,16 +1,32 @@
 """The 3-D histogram (discrete Bayes) filter: grid belief, motion and measurement steps, estimate.
 
-Odometry is accumulated. The belief array is moved (re-gridded with noise, see motion_model) once
-the accumulated translation reaches `translation_step` or the rotation `rotation_step`, by both
-together. Until then the motion not yet applied is kept exactly as a relative pose
-`pending` (odometry now, seen from the odometry pose the belief was last moved to): a state s of
-the belief stands for the robot pose s (+) pending. A measurement is therefore scored at
-s (+) pending, by expressing its detections in the frame of s (detection P becomes
-pending (+) P), which is exact for the deterministic part of the motion and costs nothing; only
-the motion noise waits for the next flush. Every flush and every measurement is a step.
+Grids: `grid` is the reported one (the assignment's 10 x 8 m, cells 1..100 x 1..80), the filter
+runs on `states`, the same grid with `margin` metres more on every side. Belief that drifts past
+the reported edge keeps its shape there instead of piling up in the edge cells; the printed cell
+is clipped to the reported grid (an estimate in the margin prints the nearest edge cell, its
+metric pose is not clipped), and belief_xy() is the reported part. What leaves `states` is
+dropped and the rest renormalised.
 
-Estimate: the most likely state, or the probability-weighted mean of the states around it
-(`estimate: mean`, a 3 x 3 x 3 window, circular mean in heading), composed with `pending`.
+Belief (lab4.localization.belief): a probability per (x, y, heading bin) state, each state's
+heading a Gaussian within its bin (mean and variance), stored as a uniform floor plus an active
+box, cropped after every step to the states above `active_threshold` times the peak plus
+`active_margin` metres, so a step costs the belief's support, not the grid.
+`active_threshold: 0` keeps the box the whole grid: the dense filter. Global mode starts from a
+box over the whole reported area, which shrinks once the belief concentrates.
+
+Steps and odometry accumulation: lab4.localization.localizer. Motion: motion_model. Measurement:
+measurement_model, over the box. States outside the box hold the floor alone; their share of the
+posterior is at most floor x (states outside) / (the box's posterior sum), or floor x the
+measurement's likelihood summed over the grid (MeasurementModel.floor_bound), and when neither
+bound is below SPARSE_TOLERANCE (a measurement the box explains badly: the filter may be lost)
+the box becomes the whole grid for this measurement, which then is the dense filter's update.
+
+Estimate: the most likely state (at its own mean heading), or the probability-weighted mean of
+the states around it (`estimate: mean`: the cells within `estimate_window` metres, at least
+one, and the neighbouring heading bins; circular mean of their headings), composed with
+`pending`. A window in metres, not in cells, keeps the mean a mean at fine resolutions (3 x 3
+cells of 5 cm cut the belief's tails and made it the mode); a window, not the whole box, keeps
+a second hypothesis of global mode out of it.
 
 Collapse guard: a measurement whose posterior sums to 0 (or below the dtype's smallest normal
 number, which cannot be normalised) or is not finite (a wrong map, an
@@ -20,31 +36,21 @@ over the grid: it keeps every state reachable again (a wrong lock can recover) a
 values far from the slow denormal range.
 """
 import math
-import time
-from collections import namedtuple
 
 import numpy as np
 
-from lab4.common.pose2d import between, compose
-from lab4.localization.bag_reader import OdomEvent
-from lab4.localization.grid import GridError
-from lab4.localization.measurement_model import MeasurementModel, reprojection_residuals, to_frame
+from lab4.localization.belief import Belief
+from lab4.localization.localizer import (START, START_DEG, Localizer, Residuals,  # noqa: F401
+                                         ResidualSummary, Step)
+from lab4.localization.measurement_model import TINY, MeasurementModel
 from lab4.localization.motion_model import MotionModel
 
-# lab4.bag's start in the tag map's world frame (x m, y m, heading rad), and with the heading in
-# degrees as the command lines take it.
-START = (1.65, 0.15, math.radians(90.0))
-START_DEG = (START[0], START[1], math.degrees(START[2]))
 ESTIMATES = ('mean', 'cell')
-
-# kind: 'motion' or 'measurement'; stamp: s; index: 1-based (i, j, k) of the most likely cell;
-# pose: (x, y, theta) world estimate; probability: of the most likely cell; odom: (x, y, yaw) as
-# in /odom; odom_world: odometry alone in the world (start (+) odom); detections: the robot-frame
-# (id, x, y, z) of a measurement step, None for a motion step; prior: the world estimate of a
-# measurement step's prior (the belief before this step's detections were scored), None for a
-# motion step.
-Step = namedtuple('Step', 'kind stamp index pose probability odom odom_world detections prior',
-                  defaults=(None,))
+# Largest share of a measurement's posterior that the states outside the box could hold before
+# the update runs over the whole grid instead (see the module docstring).
+SPARSE_TOLERANCE = 1e-3
+# A measurement crops the box when the peak has grown this much since the last crop.
+CONCENTRATED = 2.0
 
 
 def _gaussian(values, centre, sigma):
@@ -53,210 +59,196 @@ def _gaussian(values, centre, sigma):
     return np.exp(-(d2 - d2.min()) / (2.0 * max(sigma, 1e-9) ** 2))
 
 
-class GridFilter(object):
-    """The filter over `grid` with the tag map `tags` (id -> (x, y, z) world)."""
+def _support(values, cut):
+    """(first, last + 1) index of the values >= cut."""
+    above = np.flatnonzero(values >= cut)
+    return int(above[0]), int(above[-1]) + 1
+
+
+class GridFilter(Localizer):
+    """The filter over `grid` (the reported grid) with the tag map `tags` (id -> (x, y, z)
+    world)."""
 
     def __init__(self, grid, tags, initial_pose='known', start=START, initial_sigma_xy=0.05,
                  initial_sigma_theta=math.radians(5.0), translation_noise=0.05,
                  rotation_noise=math.radians(5.0), noise_distance=0.1,
                  noise_angle=math.radians(10.0), drift_noise=math.radians(1.0),
-                 translation_step=0.06,
-                 rotation_step=math.radians(7.0), range_noise=0.05,
+                 translation_step=0.06, rotation_step=math.radians(7.0), range_noise=0.05,
                  bearing_noise=math.radians(5.0), outlier_probability=1e-3, belief_floor=1e-6,
-                 estimate='mean', dtype=np.float32, warn=None):
+                 estimate='mean', estimate_window=0.2, margin=1.0, active_threshold=1e-6,
+                 active_margin=0.2, dtype=np.float32, warn=None):
         if initial_pose not in ('known', 'unknown'):
             raise ValueError('initial_pose must be known or unknown, got %r' % (initial_pose,))
-        if estimate not in ESTIMATES:
-            raise ValueError('estimate must be one of %s, got %r' % ('/'.join(ESTIMATES), estimate))
-        if not (translation_step > 0 and rotation_step > 0):
-            raise ValueError('translation_step and rotation_step must be > 0, got %r, %r'
-                             % (translation_step, rotation_step))
         if not 0.0 <= belief_floor < 1.0:
             raise ValueError('belief_floor must be in [0, 1), got %r' % (belief_floor,))
-        self.grid = grid
-        self.tags = dict(tags)
-        self.start = tuple(float(v) for v in start)
-        if not grid.contains(self.start[0], self.start[1]):
-            raise GridError('start pose (%.3f, %.3f) is outside the grid x %g..%g, y %g..%g m'
-                            % (self.start[0], self.start[1], grid.x_min, grid.x_max,
-                               grid.y_min, grid.y_max))
+        for name, value in (('margin', margin), ('active_margin', active_margin),
+                            ('estimate_window', estimate_window)):
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError('%s must be a finite number >= 0, got %r' % (name, value))
+        if not 0.0 <= active_threshold < 1.0:
+            raise ValueError('active_threshold must be in [0, 1), got %r' % (active_threshold,))
+        Localizer.__init__(self, grid, tags, start, translation_step, rotation_step, warn)
+        # Whole cells of margin; the reported grid starts at cell (pad, pad) of `states`.
+        self.pad = int(math.ceil(margin / grid.cell - 1e-9))
+        self.states = grid.padded(self.pad)
         self.initial_pose = initial_pose
         self.estimate_mode = estimate
         self.floor = belief_floor
-        self.warn = warn or (lambda message: None)
-        self.translation_step = translation_step
-        self.rotation_step = rotation_step
-        self.motion = MotionModel(grid, translation_noise, rotation_noise, noise_distance,
+        self.threshold = active_threshold
+        self.crop_cells = int(math.ceil(active_margin / grid.cell - 1e-9))
+        self.window_cells = max(int(math.ceil(estimate_window / grid.cell - 1e-9)), 1)
+        self.motion = MotionModel(self.states, translation_noise, rotation_noise, noise_distance,
                                   noise_angle, drift_noise)
-        self.measurement_model = MeasurementModel(grid, self.tags, range_noise, bearing_noise,
-                                                  outlier_probability, dtype=dtype)
-        self.belief = self._prior(initial_sigma_xy, initial_sigma_theta, dtype)
-        self._likelihood = np.empty(grid.shape, dtype=dtype)
-        # The odometry pose the belief was last moved to, and the latest odometry pose.
-        self.anchor = (0.0, 0.0, 0.0)
-        self.odom = (0.0, 0.0, 0.0)
-        self.counts = dict(steps=0, motion=0, measurement=0, detections=0, unknown_tags=0,
-                           no_known_tag=0, collapsed=0)
-        self.seconds = dict(motion=0.0, measurement=0.0)
-        self.unknown_ids = set()
+        self.measurement_model = MeasurementModel(self.states, self.tags, range_noise,
+                                                  bearing_noise, outlier_probability, dtype=dtype)
+        self.state = self._prior(initial_sigma_xy, initial_sigma_theta, dtype)
+        self.counts.update(dense_updates=0, left_grid=0)
+        # The box's size after each step and the most it held, for the benchmark.
+        self.largest_box = self.state.excess.size
+        self._boxes = [0, 0]
+        self._cropped_peak = float(self.state.excess.max())
 
     def _prior(self, sigma_xy, sigma_theta, dtype):
-        g = self.grid
         if self.initial_pose == 'unknown':
-            return np.full(g.shape, 1.0 / g.size, dtype=dtype)
+            return self._uniform(dtype)
+        s = self.states
         sx, sy, st = self.start
-        px = _gaussian(g.xs, sx, sigma_xy)
-        py = _gaussian(g.ys, sy, sigma_xy)
-        heading_error = np.angle(np.exp(1j * (g.thetas - st)))
-        pk = _gaussian(heading_error, 0.0, sigma_theta)
-        prior = px[:, None, None] * py[None, :, None] * pk[None, None, :]
-        return (prior / prior.sum()).astype(dtype)
+        px, py = _gaussian(s.xs, sx, sigma_xy), _gaussian(s.ys, sy, sigma_xy)
+        # Built over the cells where the Gaussian is not negligible (all of them when dense).
+        if self.threshold > 0:
+            (i0, i1), (j0, j1) = (_support(p, TINY) for p in (px, py))
+        else:
+            i0, i1, j0, j1 = 0, s.nx, 0, s.ny
+        prior = px[i0:i1, None] * py[None, j0:j1]
+        prior[prior < TINY] = 0.0
+        # The whole heading Gaussian in one bin, bin 0 centred on the start heading.
+        excess = (prior / prior.sum()).astype(dtype)[:, :, None]
+        belief = Belief(s, excess, (i0, j0), 0, sigma_theta ** 2, heading_offset=st)
+        belief.floor_variance = s.bin_width ** 2 / 12.0
+        if self.threshold > 0:
+            belief.crop(self.threshold, self.crop_cells)
+        else:
+            belief.expand()
+        return belief
+
+    def _uniform(self, dtype=None):
+        """Uniform over the reported area and every heading (global mode's prior: the robot
+        starts in the area): each bin's heading uniform within it."""
+        g = self.grid
+        dtype = dtype or self.state.excess.dtype
+        belief = Belief(self.states, np.full(g.shape, 1.0 / g.size, dtype=dtype),
+                        (self.pad, self.pad), 0, g.bin_width ** 2 / 12.0)
+        if not self.threshold > 0:
+            belief.expand()
+        return belief
 
     @property
-    def pending(self):
-        """Odometry not yet applied to the belief: the latest odometry seen from the anchor."""
-        return between(self.anchor, self.odom)
+    def estimate_mode(self):
+        """`mean` or `cell` (see the module docstring); setting it drops the cached estimate."""
+        return self._estimate_mode
 
-    def odometry(self, stamp, x, y, yaw):
-        """Take an odometry pose; return the motion Step if it moved the belief, else None."""
-        self.odom = (x, y, yaw)
-        dx, dy, dtheta = self.pending
-        distance = math.hypot(dx, dy)
-        if not (distance >= self.translation_step or abs(dtheta) >= self.rotation_step):
-            return None
-        started = time.perf_counter()
+    @estimate_mode.setter
+    def estimate_mode(self, mode):
+        if mode not in ESTIMATES:
+            raise ValueError('estimate must be one of %s, got %r' % ('/'.join(ESTIMATES), mode))
+        self._estimate_mode = mode
+        self._local = None
+
+    @property
+    def belief(self):
+        """The whole belief over `states` as one dense array (costs the whole grid: for tests
+        and inspection, not for every step)."""
+        return self.state.dense()
+
+    def _move(self, dx, dy, dtheta, distance):
         # Turning is applied with every flush, even a small one: the heading's spread then grows
-        # while driving too, so measurements can pull a drifting heading back (docs/localization.md).
+        # while driving too, so measurements can pull a drifting heading back (docs).
         if distance:
-            self.belief = self.motion.translate(self.belief, dx, dy)
-        self.belief = self.motion.rotate(self.belief, dtheta, distance)
-        self.anchor = self.odom
-        self.counts['motion'] += 1
-        self.seconds['motion'] += time.perf_counter() - started
-        return self._step('motion', stamp, None)
+            self.motion.translate(self.state, dx, dy)
+        self.motion.rotate(self.state, dtheta, distance)
+        self.state.rebin()
+        if not self.state.normalise():
+            self.counts['left_grid'] += 1
+            self.warn('the whole belief drove off the grid (margin included); starting again '
+                      'from a uniform belief over the area')
+            self.state = self._uniform()
+        self._settle()
 
-    def measurement(self, stamp, detections):
-        """Take one detection array (robot frame); return the measurement Step, or None when it
-        had no known tag or was skipped by the collapse guard."""
-        started = time.perf_counter()
-        try:
-            prior = self.estimate()[1]
-            updated = self._update(stamp, detections)
-        finally:
-            self.seconds['measurement'] += time.perf_counter() - started
-        return self._step('measurement', stamp, tuple(detections), prior) if updated else None
+    def _settle(self, measured=False):
+        """Crop the box to the belief's support: after a move (which grew it), and after a
+        measurement once the peak has at least doubled since the last crop (the belief has
+        concentrated: global mode's first arrays); other measurements leave the box to the next
+        move, which saves the crop's scans of the box."""
+        peak = float(self.state.excess.max())
+        if not measured or peak > CONCENTRATED * self._cropped_peak:
+            self.largest_box = max(self.largest_box, self.state.excess.size)
+            self.state.crop(self.threshold, self.crop_cells)
+            self._cropped_peak = peak
+        self._boxes[0] += self.state.excess.size
+        self._boxes[1] += 1
 
-    def _update(self, stamp, detections):
-        """Score `detections` into the belief; False when it had no known tag or collapsed."""
-        seen = to_frame(self.pending, detections)
-        likelihood, used, unknown = self.measurement_model.likelihood(seen, out=self._likelihood)
-        self.counts['unknown_tags'] += unknown
-        self.counts['detections'] += used
-        if unknown:
-            new = sorted({d[0] for d in detections if d[0] not in self.tags} - self.unknown_ids)
-            if new:
-                self.warn('%.3f: tag id(s) %s not in the map: their detections are skipped and '
-                          'counted' % (stamp, ', '.join(map(str, new))))
-                self.unknown_ids.update(new)
-        if likelihood is None:
-            self.counts['no_known_tag'] += 1
-            return False
-        posterior = np.multiply(self.belief, likelihood, out=likelihood)
-        total = float(posterior.sum())
+    @property
+    def box_mean(self):
+        """Mean number of states in the box after a step (the work a step does)."""
+        return self._boxes[0] / max(self._boxes[1], 1)
+
+    def _posterior(self, seen):
+        """(unnormalised posterior over the box, its sum, the box's heading mu and tau^2 after
+        the detections)."""
+        b = self.state
+        likelihood, mu, var = self.measurement_model.update(seen, b.window, b.thetas, b.mu,
+                                                            b.var)[:3]
+        posterior = likelihood * b.probability()
+        return posterior, float(posterior.sum(dtype=np.float64)), mu, var
+
+    def _outside_is_negligible(self, seen, total):
+        """True when the states outside the box (the floor alone) cannot hold more than
+        SPARSE_TOLERANCE of the posterior: first by the crude bound floor x their number, else
+        by the measurement's own bound of its likelihood summed over the grid."""
+        b = self.state
+        limit = SPARSE_TOLERANCE * total
+        return (b.floor * b.outside <= limit or b.floor * self.measurement_model.floor_bound(
+            seen, b.floor_variance) <= limit)
+
+    def _update(self, stamp, seen):
+        b = self.state
+        posterior, total, mu, var = self._posterior(seen)
+        tiny = np.finfo(posterior.dtype).tiny
+        expanded = not b.full and not (total > tiny and self._outside_is_negligible(seen, total))
+        if expanded:
+            b.expand()
+            posterior, total, mu, var = self._posterior(seen)
+            self.counts['dense_updates'] += 1
         # Below the smallest normal number 1 / total overflows the dtype (inf, then NaN belief).
-        if not (math.isfinite(total) and total > np.finfo(posterior.dtype).tiny):
-            self.counts['collapsed'] += 1
-            self.warn('%.3f: measurement of tags %s fits no state of the belief (posterior sum %r);'
-                      ' skipped' % (stamp, [d[0] for d in detections], total))
+        if not (math.isfinite(total) and total > tiny):
+            self._collapsed(stamp, seen, total)
+            self._settle()
             return False
+        self.log_likelihood += (math.log(total)
+                                - len(seen) * self.measurement_model.log_normaliser())
         posterior *= posterior.dtype.type((1.0 - self.floor) / total)
-        if self.floor:
-            posterior += posterior.dtype.type(self.floor / self.grid.size)
-        # Swap buffers: the old belief becomes the next likelihood's scratch space.
-        self._likelihood, self.belief = self.belief, posterior
-        self.counts['measurement'] += 1
+        b.floor = self.floor / self.states.size
+        b.fields = np.stack([posterior, mu, var])
+        b.rebin()
+        self._settle(measured=not expanded)
         return True
 
-    def run(self, events):
-        """Feed bag events (OdomEvent / TagEvent) in order; yield every Step."""
-        for event in events:
-            if isinstance(event, OdomEvent):
-                step = self.odometry(event.stamp, event.x, event.y, event.yaw)
-            else:
-                step = self.measurement(event.stamp, event.tags)
-            if step is not None:
-                yield step
-
-    def estimate(self):
-        """(1-based index of the most likely cell, world pose estimate, its probability), now."""
-        g = self.grid
-        flat = int(self.belief.argmax())
-        i, j, k = np.unravel_index(flat, g.shape)
-        # The belief sums to 1: measurements normalise it and motion preserves the total.
-        probability = float(self.belief.flat[flat])
-        centre = tuple(float(v) for v in g.pose(i, j, k))
-        local = self._window_mean(i, j, k) if self.estimate_mode == 'mean' else centre
-        pending = self.pending
-        now = compose(centre, pending)
-        index = tuple(int(v) for v in g.one_based(*g.clipped_index(*now)))
-        x, y, theta = compose(local, pending)
-        return index, (x, y, math.atan2(math.sin(theta), math.cos(theta))), probability
-
-    def _window_mean(self, i, j, k):
-        """Probability-weighted mean pose of the 3 x 3 x 3 states around (i, j, k)."""
-        g = self.grid
-        i0, i1 = max(i - 1, 0), min(i + 2, g.nx)
-        j0, j1 = max(j - 1, 0), min(j + 2, g.ny)
-        ks = np.arange(k - 1, k + 2) % g.nk
-        w = self.belief[i0:i1, j0:j1][:, :, ks].astype(np.float64)
-        w /= w.sum()
-        x = float(np.dot(w.sum(axis=(1, 2)), g.xs[i0:i1]))
-        y = float(np.dot(w.sum(axis=(0, 2)), g.ys[j0:j1]))
-        wk = w.sum(axis=(0, 1))
-        theta = math.atan2(np.dot(wk, np.sin(g.thetas[ks])), np.dot(wk, np.cos(g.thetas[ks])))
-        return x, y, theta
+    def _belief_estimate(self):
+        """(pose of the most likely state, the estimate at the anchor, its probability)."""
+        b, s = self.state, self.states
+        (i, j, k), probability = b.argmax()
+        p, headings, (i0, i1), (j0, j1) = b.around(i, j, k, self.window_cells)
+        # The most likely state at its mean heading; the window's centre is that state.
+        centre = (float(s.xs[i]), float(s.ys[j]), float(headings[i - i0, j - j0, 1]))
+        if self.estimate_mode == 'cell':
+            return centre, centre, probability
+        # Probability-weighted mean pose of the window's states.
+        total = float(p.sum())
+        x = float(np.dot(p.sum(axis=(1, 2)), s.xs[i0:i1])) / total
+        y = float(np.dot(p.sum(axis=(0, 2)), s.ys[j0:j1])) / total
+        theta = math.atan2(float((p * np.sin(headings)).sum()), float((p * np.cos(headings)).sum()))
+        return centre, (x, y, theta), probability
 
     def belief_xy(self):
-        """The belief summed over heading, shape (nx, ny)."""
-        # einsum's summing loop is several times faster than sum(axis=2) on the innermost axis.
-        return np.einsum('ijk->ij', self.belief)
-
-    def _step(self, kind, stamp, detections, prior=None):
-        self.counts['steps'] += 1
-        index, pose, probability = self.estimate()
-        return Step(kind, stamp, index, pose, probability, self.odom,
-                    compose(self.start, self.odom), detections, prior)
-
-
-# (median, p95) tag reprojection residuals (m) of the posterior estimate (which has already
-# used the detection it scores), of the prior estimate (predictive: each detection scored before
-# its own update, the honest figure) and of odometry alone.
-ResidualSummary = namedtuple('ResidualSummary', 'posterior predictive odometry')
-
-
-class Residuals(object):
-    """Tag reprojection residuals of the measurement steps: for the estimate after the step
-    (posterior), before it (predictive) and for odometry alone."""
-
-    def __init__(self, tags):
-        self.tags = tags
-        self.posterior = []
-        self.predictive = []
-        self.odometry = []
-
-    def add(self, step):
-        if step.detections is not None:
-            for values, pose in ((self.posterior, step.pose), (self.predictive, step.prior),
-                                 (self.odometry, step.odom_world)):
-                values.extend(reprojection_residuals(pose, step.detections, self.tags))
-
-    @staticmethod
-    def _stats(values):
-        if not values:
-            return float('nan'), float('nan')
-        return float(np.median(values)), float(np.percentile(values, 95))
-
-    def summary(self):
-        """ResidualSummary of (median, p95) pairs, metres."""
-        return ResidualSummary(*(self._stats(v) for v in
-                                 (self.posterior, self.predictive, self.odometry)))
+        """The belief summed over heading on the reported grid, shape (grid.nx, grid.ny)."""
+        return self.state.xy(self.pad, self.pad, self.grid.nx, self.grid.ny)

@@ -1,17 +1,26 @@
 """Motion step of the grid filter: move every state by an odometry change, with Gaussian noise.
 
-The odometry change (dx, dy) is in the robot frame, so the belief of heading bin k moves by
-R(theta_k) (dx, dy) in the world, then every heading turns by dtheta. Each axis is moved by a
-3-tap kernel whose mean is the (fractional) shift and whose variance is the motion noise: the
-taps are set by moment matching, so sub-cell motion is kept exactly on average and the total
-probability is preserved. A motion too large for one 3-tap pass is split into equal passes.
-Turning is the same kernel for every cell, so it is applied as one (nk x nk) circulant matrix.
+The odometry change (dx, dy) is in the robot frame, so each state moves by R(theta) (dx, dy) in
+the world, theta its own mean heading (its bin's centre plus its offset, see
+lab4.localization.belief), then every heading turns by dtheta. Each axis is moved by a 3-tap
+kernel per state whose mean is the (fractional) shift and whose variance is the motion noise:
+the taps are set by moment matching, so sub-cell motion is kept exactly on average and the
+total probability is preserved. A motion too large for one 3-tap pass is split into equal
+passes. The kernels move each state's probability and the first and second moments of its
+heading together, so where states merge their heading is the moment-matched mixture.
 
 A 3-tap kernel cannot be narrower than linear interpolation, whose variance is f (1 - f) for a
 fractional shift f; that resampling spread stands in for the noise when it is the larger.
 
-Border: the grid edge is treated as a wall. Belief pushed past an x or y edge stays in the edge
-cell, so no probability leaves the grid (heading wraps around).
+Turning is exact: the bins' heading offset takes the turn and no probability moves between
+bins, so the 10-degree bins are not re-gridded (re-gridding a turn spread the heading by up to a
+quarter of a bin, 5 degrees, every time); the rotation noise widens each state's heading.
+
+The model moves a Belief: only its box, which first grows by the cells the kernels can reach,
+so nothing is lost at the box's edge. What is pushed past the grid's own edge leaves the grid
+and is dropped (the filter renormalises); the filter's grid carries a margin beyond the
+reported area, so that only happens to belief far outside the area. A grid edge that kept what
+crossed it (a wall) piled belief up in the edge cells.
 
 Noise: translation_noise (m) is the standard deviation added per noise_distance driven,
 rotation_noise (rad) per noise_angle turned and drift_noise (rad) of heading per noise_distance
@@ -22,16 +31,20 @@ import math
 
 import numpy as np
 
+from lab4.localization.belief import from_moments
+
 
 def tap_weights(shift, variance):
     """(w_minus, w_zero, w_plus) of the 3-tap kernel with mean `shift` and variance `variance`
-    (cells, cells^2; shift may be an array, |shift| <= 1), the variance kept between the
-    interpolation minimum |s| (1 - |s|) and the largest 3 taps can hold, 1 - s^2."""
-    shift = np.asarray(shift, dtype=float)
+    (cells, cells^2; shift may be an array, |shift| <= 1, kept in its dtype), the variance kept
+    between the interpolation minimum |s| (1 - |s|) and the largest 3 taps can hold, 1 - s^2."""
+    shift = np.asarray(shift)
     a = np.abs(shift)
-    variance = np.clip(variance, a * (1.0 - a), 1.0 - a * a)
-    second = variance + shift * shift
-    return (second - shift) / 2.0, 1.0 - second, (second + shift) / 2.0
+    square = shift * shift
+    second = np.minimum(np.maximum(variance, a - square), 1.0 - square) + square
+    # Rounding can leave a side weight a hair below 0 where it should be 0.
+    return (np.maximum((second - shift) * 0.5, 0.0), 1.0 - second,
+            np.maximum((second + shift) * 0.5, 0.0))
 
 
 def passes_needed(shift, variance):
@@ -45,11 +58,10 @@ def passes_needed(shift, variance):
     return n
 
 
-class MotionModel(object):
-    """Applies odometry changes to beliefs of shape grid.shape (C-contiguous float arrays):
-    a change (dx, dy, dtheta) is translate(dx, dy), then rotate(dtheta)."""
+class MotionNoise(object):
+    """The odometry noise model (see the module docstring), shared with the particle filter."""
 
-    def __init__(self, grid, translation_noise=0.05, rotation_noise=math.radians(5.0),
+    def __init__(self, translation_noise=0.05, rotation_noise=math.radians(5.0),
                  noise_distance=0.1, noise_angle=math.radians(10.0),
                  drift_noise=math.radians(1.0)):
         for name, value in (('translation_noise', translation_noise),
@@ -59,18 +71,11 @@ class MotionModel(object):
         for name, value in (('noise_distance', noise_distance), ('noise_angle', noise_angle)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError('%s must be a finite number > 0, got %r' % (name, value))
-        self.grid = grid
         self.translation_noise = translation_noise
         self.rotation_noise = rotation_noise
         self.noise_distance = noise_distance
         self.noise_angle = noise_angle
         self.drift_noise = drift_noise
-        self.cos = np.cos(grid.thetas)
-        self.sin = np.sin(grid.thetas)
-        # circulant[k, k'] = kernel[k' - k]: the mass of bin k that lands in bin k'.
-        self._offsets = (np.arange(grid.nk)[None, :] - np.arange(grid.nk)[:, None]) % grid.nk
-        self._spare = None
-        self._tmp = None
 
     def translation_variance(self, distance):
         """Noise variance (m^2, per axis) for driving `distance` metres."""
@@ -82,79 +87,63 @@ class MotionModel(object):
         return (self.rotation_noise ** 2 * abs(angle) / self.noise_angle
                 + self.drift_noise ** 2 * abs(distance) / self.noise_distance)
 
-    def translate(self, belief, dx, dy):
-        """Belief after driving (dx, dy) metres in the robot frame.
 
-        The returned array may reuse the memory of `belief` (no allocation per step): use the
-        result, not the argument, afterwards. The same holds for rotate(). The model keeps its
-        own scratch arrays and only ever swaps `belief` with them, so a caller's other buffers
-        (GridFilter's likelihood) are never written: belief, likelihood and this model's spare
-        are three separate arrays."""
+class MotionModel(MotionNoise):
+    """Applies odometry changes to a Belief over `grid`: a change (dx, dy, dtheta) is
+    translate(dx, dy), then rotate(dtheta)."""
+
+    def __init__(self, grid, translation_noise=0.05, rotation_noise=math.radians(5.0),
+                 noise_distance=0.1, noise_angle=math.radians(10.0),
+                 drift_noise=math.radians(1.0)):
+        MotionNoise.__init__(self, translation_noise, rotation_noise, noise_distance,
+                             noise_angle, drift_noise)
+        self.grid = grid
+
+    def translate(self, belief, dx, dy):
+        """Move `belief` (in place) by driving (dx, dy) metres in the robot frame: each state
+        along its own mean heading (its bin's centre plus its offset mu). The 3-tap kernels
+        move each state's probability and the first and second moments of its heading together,
+        so a state formed from several keeps their moment-matched heading."""
         g = self.grid
-        # World displacement of each heading bin, in cells.
-        sx = (self.cos * dx - self.sin * dy) / g.cell
-        sy = (self.sin * dx + self.cos * dy) / g.cell
-        variance = self.translation_variance(math.hypot(dx, dy)) / g.cell ** 2
-        n = passes_needed(max(np.abs(sx).max(), np.abs(sy).max()), variance)
+        distance = math.hypot(dx, dy)
+        variance = self.translation_variance(distance) / g.cell ** 2
+        n = passes_needed(distance / g.cell, variance)
+        # Each pass reaches one cell further on either side.
+        belief.pad(n, n)
+        e, mu, var = belief.fields
+        thetas = belief.thetas.astype(e.dtype)
+        moments = np.stack([e, e * mu, e * (var + mu * mu)])
         for _ in range(n):
-            belief = self._pass(belief, 0, tap_weights(sx / n, variance / n))
-            belief = self._pass(belief, 1, tap_weights(sy / n, variance / n))
-        return belief
+            for axis in (1, 2):
+                # Each state's heading now: what a pass moved into it brought its own.
+                theta = thetas + mu
+                cos, sin = np.cos(theta), np.sin(theta)
+                # World displacement of each state along this axis, in cells.
+                shift = ((cos * dx - sin * dy) if axis == 1 else (sin * dx + cos * dy)) / (
+                    g.cell * n)
+                moments = self._pass(moments, axis, tap_weights(shift, variance / n))
+                mass, first = moments[0], moments[1]
+                mu = np.divide(first, mass, out=np.zeros_like(mass), where=mass > 0)
+        # The floor (mu 0, floor_variance) is part of each state's mixture.
+        if belief.floor:
+            moments[0] += moments.dtype.type(belief.floor)
+            moments[2] += moments.dtype.type(belief.floor * belief.floor_variance)
+        belief.fields = from_moments(moments, belief.floor, belief.floor_variance)
 
     def rotate(self, belief, dtheta, distance=0.0):
-        """Belief after turning by dtheta radians (see translate)."""
-        g = self.grid
-        shift = dtheta / g.bin_width
-        variance = self.rotation_variance(dtheta, distance) / g.bin_width ** 2
-        n = passes_needed(abs(shift), variance)
-        w_minus, w_zero, w_plus = tap_weights(shift / n, variance / n)
-        kernel = np.zeros(g.nk)
-        kernel[0] = 1.0
-        for _ in range(n):
-            kernel = w_zero * kernel + w_plus * np.roll(kernel, 1) + w_minus * np.roll(kernel, -1)
-        circulant = kernel[self._offsets].astype(belief.dtype)
-        out, _ = self._buffers(belief)
-        np.matmul(belief.reshape(-1, g.nk), circulant, out=out.reshape(-1, g.nk))
-        self._spare = belief
-        return out
+        """Turn `belief` (in place) by dtheta radians while driving `distance` metres: the turn
+        is exact (the bins' heading offset), the noise widens each state's heading."""
+        belief.turn(dtheta, self.rotation_variance(dtheta, distance))
 
-    def _buffers(self, belief):
-        if (self._spare is None or self._spare.shape != belief.shape
-                or self._spare.dtype != belief.dtype or self._spare is belief):
-            self._spare = np.empty_like(belief)
-            self._tmp = np.empty_like(belief)
-        return self._spare, self._tmp
-
-    def _pass(self, a, axis, weights):
-        """One 3-tap pass along x (axis 0) or y (axis 1) with per-heading weights:
-        out[n] = w0 a[n] + w+ a[n-1] + w- a[n+1], the edge cells keeping what would leave.
-
-        Works on flat views so every operation runs over long contiguous memory: along x a
-        neighbour is ny*nk elements away, along y nk elements; the y shift crosses from the last
-        y of one x row into the first of the next, which the row fix-up below undoes."""
-        g = self.grid
-        nx, ny, nk = g.shape
-        w_minus, w_zero, w_plus = (np.tile(np.asarray(w, dtype=a.dtype), ny) for w in weights)
-        out, tmp = self._buffers(a)
-        step = ny * nk if axis == 0 else nk
-        a2, out2, tmp2 = (v.reshape(nx, ny * nk) for v in (a, out, tmp))
-        flat_out, flat_tmp = out.reshape(-1), tmp.reshape(-1)
-        np.multiply(a2, w_zero, out=out2)
-        for w, sign in ((w_plus, 1), (w_minus, -1)):
-            np.multiply(a2, w, out=tmp2)
-            if sign > 0:
-                flat_out[step:] += flat_tmp[:-step]
-            else:
-                flat_out[:-step] += flat_tmp[step:]
-            edge = -1 if sign > 0 else 0
-            if axis == 0:
-                out[edge] += tmp[edge]
-            else:
-                out[:, edge] += tmp[:, edge]
-                # Undo the shift across x rows: y = ny-1 of row i is not next to y = 0 of i+1.
-                if sign > 0:
-                    out[1:, 0] -= tmp[:-1, -1]
-                else:
-                    out[:-1, -1] -= tmp[1:, 0]
-        self._spare = a
+    @staticmethod
+    def _pass(a, axis, weights):
+        """One 3-tap pass along x (axis 1) or y (axis 2) of the stacked probability and heading
+        moments `a`, each state's weights moving all three together:
+        out[n] = w0[n] a[n] + w+[n-1] a[n-1] + w-[n+1] a[n+1]; what would leave is dropped."""
+        w_minus, w_zero, w_plus = weights
+        cut = (slice(None),) * axis
+        head, tail = cut + (slice(1, None),), cut + (slice(None, -1),)
+        out = a * w_zero
+        out[head] += (a * w_plus)[tail]
+        out[tail] += (a * w_minus)[head]
         return out

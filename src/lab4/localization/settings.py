@@ -10,6 +10,17 @@ from lab4.common.paths import package_path
 from lab4.localization.grid import Grid
 
 CONFIG = package_path('config', 'localize.yaml')
+# What the tools say when the course data is not where they look.
+COURSE_DATA_HINT = (' (the course data: put lab4.bag and tag_groundtruth.csv in data/ or set '
+                    'LAB4_DATA_DIR to their folder, or pass --bag and --tags)')
+
+
+def course_file(name):
+    """data/NAME in the package, else $LAB4_DATA_DIR/NAME, else the package path (which then
+    fails with a clear error)."""
+    own = package_path('data', name)
+    course = os.path.join(os.environ.get('LAB4_DATA_DIR', ''), name)
+    return own if os.path.exists(own) or not os.path.exists(course) else course
 
 
 class SettingsError(ValueError):
@@ -21,6 +32,29 @@ def load_defaults(path=CONFIG):
     import yaml
     with open(path) as f:
         return yaml.safe_load(f)
+
+
+def load_params(extra=None):
+    """config/localize.yaml's parameters, with those of the YAML file `extra` (e.g. what
+    `rosrun lab4 calibrate` wrote) over them, as localize.launch's params:= loads it."""
+    import yaml
+    params = load_defaults()
+    if extra:
+        try:
+            with open(extra) as f:
+                more = yaml.safe_load(f)
+        except OSError as err:
+            raise SettingsError('cannot read parameter file %s: %s' % (extra, err.strerror))
+        except yaml.YAMLError as err:
+            raise SettingsError('parameter file %s is not YAML: %s'
+                                % (extra, str(err).splitlines()[0]))
+        if not isinstance(more, dict):
+            raise SettingsError('parameter file %s holds no name: value pairs' % extra)
+        unknown = sorted(set(more) - set(params))
+        if unknown:
+            raise SettingsError('parameter file %s: unknown parameter %s' % (extra, unknown[0]))
+        params.update(more)
+    return params
 
 
 def number(params, name):
@@ -76,7 +110,9 @@ def filter_arguments(params):
         drift_noise=rad('drift_noise_deg'),
         range_noise=n('range_noise'), bearing_noise=rad('bearing_noise_deg'),
         outlier_probability=n('outlier_probability'), belief_floor=n('belief_floor'),
-        estimate=params['estimate'])
+        estimate=params['estimate'], estimate_window=n('estimate_window'), margin=n('margin'),
+        active_threshold=n('active_threshold'),
+        active_margin=n('active_margin'))
 
 
 def choose_inputs(bag, tags, default_bag, default_tags, fallback_bag, fallback_tags):

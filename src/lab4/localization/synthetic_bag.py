@@ -52,6 +52,7 @@ Settings = namedtuple('Settings', [
     'max_range',
     'max_tags',         # at most this many detections per image, the nearest
     'miss',             # chance that a tag in view is not detected
+    'wrong_id',         # chance that a detection carries another tag's id (a decoding outlier)
     'blur',             # chance that an image yields no detection at all (an empty array)
     'range_noise',      # detection range noise, sd (m)
     'bearing_noise',    # detection bearing noise, sd (rad)
@@ -64,7 +65,7 @@ DEFAULTS = Settings(
     turn_rate=0.5, pause=1.0, tail=1.0, max_duration=600.0, start_stamp=1600000000.0,
     odom_rate=22.6, camera_rate=4.8, rate_jitter=0.3, latency=0.25, latency_sd=0.04,
     odom_scale=1.04, heading_bias=math.radians(2.0), odom_noise=0.02, fov=math.radians(62.0),
-    min_range=0.5, max_range=4.5, max_tags=4, miss=0.1, blur=0.1, range_noise=0.03,
+    min_range=0.5, max_range=4.5, max_tags=4, miss=0.1, wrong_id=0.0, blur=0.1, range_noise=0.03,
     bearing_noise=math.radians(1.5), camera_height=0.25, tag_size=0.163513)
 
 # lab4.bag's odometry pose covariance (x, y, yaw known; z, roll, pitch "unknown").
@@ -163,15 +164,20 @@ def robot_frame(pose, xyz):
     return forward, left, np.arctan2(left, forward)
 
 
-def detect(pose, ids, xyz, settings, rng):
+def detect(pose, ids, xyz, settings, rng, outlier_rng):
     """The detections ((id, camera_x, camera_y, camera_z), ...) of one image taken at `pose`.
 
     Every tag gets its draws whether or not it is seen, so the random stream does not depend on
-    the path. Positions are in the camera optical frame: the inverse of camera2Robot.
+    the path. Positions are in the camera optical frame: the inverse of camera2Robot. A seen
+    tag's id is replaced by another id of the map with chance wrong_id; those draws come from
+    their own stream `outlier_rng`, so wrong_id 0 gives the same bytes as before it existed.
     """
     miss = rng.random(len(ids))
     blurred = rng.random() < settings.blur
     noise = rng.standard_normal((len(ids), 3))
+    wrong = outlier_rng.random(len(ids)) < settings.wrong_id
+    other = ids[(np.arange(len(ids)) + outlier_rng.integers(1, max(len(ids), 2), len(ids)))
+                % len(ids)]
     forward, left, bearing = robot_frame(pose, xyz)
     distance = np.hypot(forward, left)
     # In the camera's field of view and range.
@@ -183,12 +189,14 @@ def detect(pose, ids, xyz, settings, rng):
     b = bearing[seen] + settings.bearing_noise * noise[seen, 1]
     robot = np.column_stack([r * np.cos(b), r * np.sin(b),
                              xyz[seen, 2] - settings.camera_height + 0.01 * noise[seen, 2]])
-    return tuple((int(ids[n]), -ry, rz, rx) for n, (rx, ry, rz) in zip(seen, robot))
+    reported = np.where(wrong, other, ids)
+    return tuple((int(reported[n]), -ry, rz, rx) for n, (rx, ry, rz) in zip(seen, robot))
 
 
 def simulate(settings, ids, xyz, seed):
     """Drive the path and return the Run; raise SyntheticError if it does not finish in time."""
-    streams = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)]
+    # The first four streams are the ones the generator had before wrong_id (same bytes).
+    streams = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(5)]
     t0 = settings.start_stamp
     t_max = t0 + settings.max_duration
     odom_stamps = message_stamps(t0, t_max, settings.odom_rate, settings.rate_jitter, streams[0])
@@ -213,7 +221,8 @@ def simulate(settings, ids, xyz, seed):
             np.clip(streams[3].standard_normal(), -2.0, 2.0))
         # Arrays are recorded in order, whatever their latency.
         last = max(stamp + latency, last + 0.01)
-        frames.append((float(stamp), last, detect(poses[n], ids, xyz, settings, streams[3])))
+        frames.append((float(stamp), last, detect(poses[n], ids, xyz, settings, streams[3],
+                                                   streams[4])))
     return Run(odom_stamps, truth, odom, twist, frames)
 
 
@@ -315,7 +324,8 @@ FLAG_RANGES = (('speed', 0.0, math.inf, False), ('odom_scale', 0.0, math.inf, Fa
                ('heading_bias', -math.inf, math.inf, True), ('odom_noise', 0.0, math.inf, True),
                ('fov', 0.0, 360.0, False), ('max_range', 0.0, math.inf, False),
                ('range_noise', 0.0, math.inf, True), ('bearing_noise', 0.0, math.inf, True),
-               ('miss', 0.0, 1.0, True), ('blur', 0.0, 1.0, True), ('latency', 0.0, math.inf, True))
+               ('miss', 0.0, 1.0, True), ('wrong_id', 0.0, 1.0, True), ('blur', 0.0, 1.0, True),
+               ('latency', 0.0, math.inf, True))
 
 
 def check_flags(args):
@@ -375,6 +385,8 @@ def main(argv=None):
     parser.add_argument('--bearing-noise', type=float, default=math.degrees(d.bearing_noise),
                         help='degrees')
     parser.add_argument('--miss', type=float, default=d.miss, help='chance a tag in view is missed')
+    parser.add_argument('--wrong-id', type=float, default=d.wrong_id,
+                        help="chance a detection carries another tag's id")
     parser.add_argument('--blur', type=float, default=d.blur,
                         help='chance an image gives an empty array')
     parser.add_argument('--latency', type=float, default=d.latency, help='s')
@@ -384,7 +396,8 @@ def main(argv=None):
         waypoints=tuple(args.waypoints), speed=args.speed, odom_scale=args.odom_scale,
         heading_bias=math.radians(args.heading_bias), odom_noise=args.odom_noise,
         fov=math.radians(args.fov), max_range=args.max_range, range_noise=args.range_noise,
-        bearing_noise=math.radians(args.bearing_noise), miss=args.miss, blur=args.blur, latency=args.latency)
+        bearing_noise=math.radians(args.bearing_noise), miss=args.miss, wrong_id=args.wrong_id,
+        blur=args.blur, latency=args.latency)
     try:
         check_flags(args)
         if args.seed < 0:

@@ -3,7 +3,7 @@
 The truth is interpolated at the estimate's stamps (linearly; heading along the shorter way).
 Figures: median, 95th percentile (numpy's linear interpolation) and max position error (m), median
 absolute heading error (degrees), and the share of steps whose estimated cell (the CSV's 1-based
-i, j) is the true cell or one of its 8 neighbours on the grid.
+i, j) is the true cell, and is it or one of its 8 neighbours on the grid.
 """
 import argparse
 import csv
@@ -23,7 +23,8 @@ from lab4.localization.trajectory_log import HEADER
 ESTIMATE_COLUMNS = tuple(HEADER.split(','))
 TRUTH_COLUMNS = ('stamp', 'x', 'y', 'theta')
 
-Score = namedtuple('Score', 'steps outside median p95 max heading_median_deg cell_or_neighbour')
+Score = namedtuple('Score', 'steps outside median p95 max heading_median_deg cell '
+                             'cell_or_neighbour')
 
 
 class ScoreError(Exception):
@@ -70,7 +71,7 @@ def pose_at(track, stamps):
     return np.interp(stamps, t, track['x']), np.interp(stamps, t, track['y']), wrap(theta)
 
 
-Errors = namedtuple('Errors', 'inside position heading_deg near')
+Errors = namedtuple('Errors', 'inside position heading_deg same near')
 
 
 def position_error(estimate, truth):
@@ -86,7 +87,8 @@ def errors(estimate, truth, grid):
     """Per-step errors of `estimate` (ESTIMATE_COLUMNS) against `truth` (TRUTH_COLUMNS) on `grid`.
 
     Only the steps within the truth's time span (mask `inside`) are compared: position error (m),
-    absolute heading error (degrees), and whether the cell is the true one or a neighbour.
+    absolute heading error (degrees), whether the cell is the true one (`same`) and whether it
+    is that or a neighbour (`near`).
     """
     inside, position, (x, y, theta) = position_error(estimate, truth)
     if not inside.any():
@@ -95,9 +97,9 @@ def errors(estimate, truth, grid):
                          % (stamps[0], stamps[-1], truth['stamp'][0], truth['stamp'][-1]))
     heading = np.degrees(np.abs(wrap(estimate['theta'][inside] - theta)))
     ti, tj, _ = grid.clipped_index(x, y, theta)
-    near = ((np.abs(estimate['i'][inside] - 1 - ti) <= 1)
-            & (np.abs(estimate['j'][inside] - 1 - tj) <= 1))
-    return Errors(inside, position, heading, near)
+    di = np.abs(estimate['i'][inside] - 1 - ti)
+    dj = np.abs(estimate['j'][inside] - 1 - tj)
+    return Errors(inside, position, heading, (di == 0) & (dj == 0), (di <= 1) & (dj <= 1))
 
 
 def score(estimate, truth, grid):
@@ -105,13 +107,15 @@ def score(estimate, truth, grid):
     e = errors(estimate, truth, grid)
     return Score(int(e.inside.sum()), int((~e.inside).sum()), float(np.median(e.position)),
                  float(np.percentile(e.position, 95)), float(e.position.max()),
-                 float(np.median(e.heading_deg)), 100.0 * float(e.near.mean()))
+                 float(np.median(e.heading_deg)), 100.0 * float(e.same.mean()),
+                 100.0 * float(e.near.mean()))
 
 
 def format_score(s):
     """The one-line report."""
-    return ('median=%.3f p95=%.3f max=%.3f heading_median_deg=%.1f cell_or_neighbour=%.1f%%'
-            % (s.median, s.p95, s.max, s.heading_median_deg, s.cell_or_neighbour))
+    return ('median=%.3f p95=%.3f max=%.3f heading_median_deg=%.1f cell=%.1f%% '
+            'cell_or_neighbour=%.1f%%'
+            % (s.median, s.p95, s.max, s.heading_median_deg, s.cell, s.cell_or_neighbour))
 
 
 def odometry_poses(events):

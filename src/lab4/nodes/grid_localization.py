@@ -30,6 +30,9 @@ from lab4.nodes.watch import wait_while_running
 
 INPUT_ERRORS = (BagError, TagMapError, GridError, SettingsError, TrajectoryLogError, ValueError)
 REQUIRED = ('bag', 'tags', 'output')
+# The node's own parameters beside config/localize.yaml's (localize.launch sets them).
+NODE_PARAMS = REQUIRED + ('initial_pose', 'rate', 'linger', 'watch_node', 'launch_dir', 'rviz',
+                          'default_bag', 'default_tags', 'fallback_bag', 'fallback_tags')
 # Longest wait for `wait_for_subscribers` before the run starts anyway.
 WAIT_LIMIT = 30.0
 
@@ -43,7 +46,8 @@ class GridLocalizationNode(object):
 
     def __init__(self):
         # The YAML defaults under the parameter server's values: `rosrun` works without it.
-        self.params = dict(load_defaults(), **rospy.get_param('~', {}))
+        self.defaults = load_defaults()
+        self.params = dict(self.defaults, **rospy.get_param('~', {}))
         self.pub = rospy.Publisher('estimate', PoseEstimate, queue_size=10000)
 
     def run(self):
@@ -53,6 +57,12 @@ class GridLocalizationNode(object):
             print('error: parameter %s not set (use roslaunch lab4 localize.launch, or rosrun lab4 '
                   'grid_localization _bag:=BAG _tags:=CSV _output:=CSV)'
                   % ', '.join('~' + m for m in missing), file=sys.stderr, flush=True)
+            return 2
+        unknown = sorted(set(p) - set(self.defaults) - set(NODE_PARAMS))
+        if unknown:
+            # A typo in a params:= file would otherwise be ignored without a word.
+            print('error: ~%s is not a grid_localization parameter (config/localize.yaml lists '
+                  'them)' % unknown[0], file=sys.stderr, flush=True)
             return 2
         started_monotonic = time.monotonic()
         bag, tags_path, note = choose_inputs(

@@ -1,0 +1,66 @@
+import os
+
+import pytest
+
+from lab4.localization import evaluate
+from lab4.localization.evaluate import SCENARIOS, main
+
+QUICK = ['--scenarios', 'edge', '--cell', '0.2', '--heading-bins', '18', '--particles', '100']
+
+
+def test_one_scenario_prints_its_rows_and_the_worst(capsys, tmp_path):
+    assert main(QUICK + ['--keep', str(tmp_path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith('# 1 scenarios, bags in %s; filters with config/localize.yaml'
+                             % tmp_path)
+    assert out[1] == '# [1/1] edge: a loop hugging the grid edge, odometry drifting outward'
+    assert out[2].startswith('wrote ') and out[3] == evaluate.HEADER
+    rows = [line.split() for line in out[4:7]]
+    assert [r[:2] for r in rows] == [['edge', 'grid'], ['edge', 'particle'], ['edge', 'odometry']]
+    medians = {r[1]: float(r[5]) for r in rows}
+    assert medians['grid'] < 0.2 < medians['odometry']
+    assert [line.split(':')[1].split()[0] for line in out[7:]] == ['grid', 'particle', 'odometry']
+    # --keep keeps the bag and its truth.
+    assert sorted(os.listdir(str(tmp_path))) == ['edge.bag', 'edge.csv']
+
+
+def test_bags_go_to_a_temporary_folder_that_is_removed(capsys):
+    assert main(QUICK + ['--particles', '0']) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    folder = first.split('bags in ')[1].split(' (removed')[0]
+    assert '(removed at the end)' in first and not os.path.exists(folder)
+
+
+def test_the_suite_is_the_issue_s_list():
+    names = [s.name for s in SCENARIOS]
+    assert names == ['lab4-like', 'edge', 'scale', 'drift', 'misses', 'latency', 'wrong-id']
+    flags = {s.name: s.flags for s in SCENARIOS}
+    assert 1.02 <= float(flags['scale'][1]) <= 1.03
+    assert 5.0 <= float(flags['drift'][1]) <= 10.0
+    assert 0.2 <= float(flags['misses'][1]) <= 0.3
+    assert float(flags['wrong-id'][1]) > 0.0
+
+
+@pytest.mark.parametrize('args, message', [
+    (['--scenarios', 'edge,moon'], 'error: --scenarios takes some of lab4-like,edge,'),
+    (['--cell', '0'], "error: argument --cell: must be a finite number > 0, not '0'"),
+    (['--heading-bins', '0'], "error: argument --heading-bins: must be a whole number > 0"),
+    (['--speed', '3'], 'error: unrecognized arguments: --speed 3'),
+])
+def test_bad_flags_are_one_line(capsys, args, message):
+    with pytest.raises(SystemExit) as exit_:
+        main(args)
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith(message)
+
+
+def test_bad_files_are_one_line(capsys, tmp_path):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('cells: 3\n')
+    assert main(QUICK + ['--params', str(bad)]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: parameter file %s: unknown parameter cells' % bad]
+    assert main(QUICK + ['--tags', str(tmp_path / 'none.csv')]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: tag map not found: %s' % (tmp_path / 'none.csv')]
