@@ -148,3 +148,34 @@ def test_every_sensor_reads_the_same_within_a_step_and_anew_after_a_teleport(tas
     assert (sim.compass(), sim.gps()) == first[:2] and np.array_equal(sim.lidar(), first[2])
     sim.teleport(1.0, 0.0, 0.0)
     assert sim.gps() == pytest.approx((1.0 + 0.02, 0.0, 0.0)) and sim.compass() != first[0]
+
+
+@pytest.mark.parametrize('name', ['thick_walls', 'open_world', 'no_walls', 'off_lattice'])
+def test_every_kind_of_world_simulates_from_each_start(name):
+    # Thick walls, no boundary, no walls at all, walls and starts off the cell lattice (one start
+    # outside the boundary): the robot drives from every start and never ends inside a wall.
+    from lab4.maze.benchmark import wander
+    from lab4.maze.collision import clearance
+    from lab4.maze.sim_robot import SimRobot
+    world = load_world(name)
+    for index in sorted({0, len(world.starts) - 1}):
+        robot = SimRobot.from_world(world, start='index:%d' % index)
+        wander(robot, 10.0)
+        assert robot.get_time() >= 10.0
+        sim = robot.sim
+        assert clearance(sim.x, sim.y, sim.collider.frames, sim.collider.circles) >= ROBOT_RADIUS - 1e-9
+        assert robot.get_lidar_range_image().shape == (800,)
+
+
+def test_rays_that_hit_nothing_read_inf_in_an_open_world():
+    world = load_world('no_walls')          # four cylinders on an open floor, nothing else
+    sim = MazeSimulation(world, StartPose(0.0, 0.0, 0.0))
+    ranges = sim.lidar()
+    hits = np.isfinite(ranges)
+    # Only the rays towards the four cylinders (2.83 m away on the diagonals) return.
+    assert 0 < hits.sum() < 100
+    angles = np.degrees(LIDAR_ANGLES[hits]) % 90.0
+    assert np.all(np.abs(angles - 45.0) < 6.0)
+    assert np.allclose(ranges[hits].min(), math.hypot(2, 2) - 0.25, atol=0.01)
+    open_world = MazeSimulation(load_world('open_world'), StartPose(1.0, -1.0, 0.0))
+    assert not np.isfinite(open_world.lidar()[400])      # east of the grid: open floor, no return

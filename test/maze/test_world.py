@@ -67,9 +67,6 @@ def test_size_comes_from_the_file():
     ('<maze></maze>', 'expected <world>'),
     ('<world><wall x1="0" y1="0" x2="1"/></world>', "missing attribute 'y2'"),
     ('<world><wall x1="0" y1="a" x2="1" y2="0"/></world>', 'not a number'),
-    ('<world></world>', 'no walls'),
-    ('<world><wall x1="0" y1="0" x2="1.5" y2="0"/><wall x1="0" y1="1" x2="1.5" y2="1"/></world>',
-     'not a whole number'),
 ])
 def test_malformed_files_give_clear_errors(text, message):
     with pytest.raises(MazeError, match=message):
@@ -84,7 +81,6 @@ BOX = ('<wall x1="0" y1="0" x2="2" y2="0"/><wall x1="0" y1="1" x2="2" y2="1"/>'
     ('<wall x1="1" y1="0" x2="1" y2="1" width="-1"/>', r'wall #5 \(1, 0\)-\(1, 1\) has width -1; it must be > 0'),
     ('<wall x1="1" y1="0" x2="1" y2="1" width="0"/>', 'wall #5 .* has width 0; it must be > 0'),
     ('<wall x1="1" y1="0.5" x2="1" y2="0.5"/>', r'wall #5 \(1, 0.5\)-\(1, 0.5\) has zero length'),
-    ('<wall x1="0" y1="0" x2="1e6" y2="0"/>', 'the walls span 1e\\+06 x 1 m, more than the 100 x 100 cells'),
 ])
 def test_degenerate_walls_and_huge_arenas_are_one_line_errors(extra, message):
     parse_fairis_xml('<world>%s</world>' % BOX)       # the box alone is fine
@@ -97,11 +93,65 @@ def test_the_size_limit_is_inclusive_and_cell_size_must_be_positive():
     n = MAX_CELLS_PER_SIDE
     square = [[0, 0, n, 0], [0, n, n, n], [0, 0, 0, n], [n, 0, n, n]]
     assert parse_world_yaml(str({'walls': square})).n_cells == n * n
-    wider = square + [[n, 0, n + 1, 0]]
-    with pytest.raises(MazeError, match='101 x 100 m, more than'):
-        parse_world_yaml(str({'walls': wider}))
+    wider = parse_world_yaml(str({'walls': square + [[n, 0, n + 1, 0]]}))
+    assert not wider.has_grid and wider.n_cells == 0
+    assert wider.grid_problem == 'the walls enclose 101 x 100 cells of 1 m, more than the 100 x 100 a grid may have'
     with pytest.raises(MazeError, match='cell size 0 m; it must be > 0'):
         parse_world_yaml(str({'walls': square, 'cell_size': 0}))
+
+
+@pytest.mark.parametrize('walls, problem', [
+    ([], 'no walls'),
+    ([[0, 0, 1.5, 0], [0, 1, 1.5, 1]],
+     'the space inside the walls spans 1.5 m (between the centre lines 1.5 m) along x, not a whole number of 1 m cells'),
+    ([[-5, -3.75, 5, -3.75, 1], [-5, 3.75, 5, 3.75, 1], [-5, -3.75, -5, 3.75, 1], [5, -3.75, 5, 3.75, 1]],
+     'the space inside the walls spans 6.5 m (between the centre lines 7.5 m) along y, not a whole number of 1 m cells'),
+    ([[0, 0, 3, 0], [0, 3, 3, 3], [0, 0, 0, 3], [3, 0, 3, 3], [0, 1.3, 3, 1.3]],
+     'wall #5 (0, 1.3)-(3, 1.3) is not on a cell edge (0.3 m off the 1 m lattice)'),
+    ([[0, 0, 3, 0], [0, 3, 3, 3], [0, 0, 0, 3], [3, 0, 3, 3], [0.5, 0.5, 2.5, 2.5]],
+     'wall #5 (0.5, 0.5)-(2.5, 2.5) is not along a cell edge (it is diagonal)'),
+    ([[0, 0, 3, 0], [0, 3, 3, 3], [0, 0, 0, 3], [3, 0, 3, 3], [1, 0, 1, 3, 0.8]],
+     'wall #5 (1, 0)-(1, 3) is 0.8 m thick: the robot cannot stand at the centres of the cells beside it'),
+])
+def test_a_world_without_a_cell_grid_loads_and_says_why_in_one_line(walls, problem):
+    world = parse_world_yaml(str({'walls': walls, 'starts': [[0.2, 0.5, 0]]}), name='w')
+    assert not world.has_grid and (world.rows, world.cols, world.n_cells) == (0, 0, 0)
+    assert world.grid_problem == problem
+    assert world.cell_at(0.2, 0.5) is None and world.cell_centers().shape == (0, 2)
+    with pytest.raises(MazeError) as err:
+        world.require_grid('Task 2')
+    assert str(err.value) == 'w: %s, so there is no cell grid, which Task 2 needs' % problem
+    with pytest.raises(MazeError, match='no cell grid, which cell 1 needs'):
+        world.cell_center(1)
+
+
+def test_thick_boundary_walls_bound_the_grid_with_their_inner_faces():
+    world = load_world('thick_walls')      # 1 m thick boundary centred on +-3 m, 0.2 m inner walls
+    assert (world.rows, world.cols) == (5, 5)
+    assert (world.x_min, world.x_max, world.y_min, world.y_max) == (-2.5, 2.5, -2.5, 2.5)
+    assert world.wall_string(1) == '1100' and world.wall_string(7) == '0110'
+    assert world.wall_string(8) == '1100' and world.wall_string(9) == '0001'
+    assert world.wall_string(25) == '0011'
+    # Thick walls alone, centred on a whole number of cells: the inner faces still win.
+    square = [[-3, -3, 3, -3, 1], [-3, 3, 3, 3, 1], [-3, -3, -3, 3, 1], [3, -3, 3, 3, 1]]
+    assert parse_world_yaml(str({'walls': square})).x_min == -2.5
+
+
+def test_a_world_open_beyond_its_walls_gets_the_grid_the_walls_span():
+    world = load_world('open_world')
+    assert (world.rows, world.cols, world.x_min, world.x_max, world.y_min, world.y_max) == (3, 3, -1.5, 1.5, -1.5, 1.5)
+    assert world.wall_string(1) == '1100' and world.wall_string(9) == '0000'
+    assert world.neighbour(9, 'E') is None and world.open_neighbours(9) == [('W', 8), ('N', 6)]
+    assert world.cell_at(2.0, 0.0) is None
+
+
+def test_a_wall_reaching_into_an_edge_is_a_wall_of_that_edge():
+    # Ends 0.1 m short of the edge's midpoint: a robot crossing there would touch it.
+    box = [[0, 0, 2, 0], [0, 2, 2, 2], [0, 0, 0, 2], [2, 0, 2, 2]]
+    world = parse_world_yaml(str({'walls': box + [[1, 2, 1, 0.6]]}))
+    assert world.wall_string(2) == '1110' and world.wall_string(4) == '1011'   # 1|2 walled, 3|4 touched
+    short = parse_world_yaml(str({'walls': box + [[1, 2, 1, 0.8]]}))
+    assert short.wall_string(3) == '1001'             # 0.3 m short of the midpoint: open
 
 
 def test_missing_start_list_is_an_error_only_when_needed(maze7):
@@ -139,11 +189,12 @@ def test_package_worlds_equal_the_fairis_files(course_data, name, xml):
 
 def test_package_worlds_differ_from_each_other():
     assert load_world('task1') != load_world('task2')
-    assert package_worlds() == ['task1', 'task2']
+    assert package_worlds() == ['no_walls', 'off_lattice', 'open_world', 'task1', 'task1_walls',
+                                'task2', 'thick_walls']
 
 
 def test_unknown_world_and_bad_yaml(tmp_path):
-    with pytest.raises(MazeError, match="unknown world 'maze9'.*task1, task2"):
+    with pytest.raises(MazeError, match="unknown world 'maze9'.*task1, task1_walls, task2"):
         load_world('maze9')
     bad = tmp_path / 'bad.yaml'
     bad.write_text('walls: [[0, 0, 1]]\n')
@@ -170,16 +221,22 @@ def test_resolve_start():
             resolve_start(world, spec, rng)
 
 
-def test_start_outside_the_arena_and_empty_start_list():
+def test_start_outside_the_grid_only_matters_to_a_task_and_empty_start_list():
     walls = '<wall x1="0" y1="0" x2="1" y2="0"/><wall x1="0" y1="1" x2="1" y2="1"/>'
     outside = parse_fairis_xml('<world>%s<startPositions><pos x="3" y="0.5" theta="0"/>'
                                '</startPositions></world>' % walls, name='out.xml')
-    with pytest.raises(MazeError, match='outside the arena'):
-        resolve_start(outside, 'random', np.random.default_rng(0))
+    assert resolve_start(outside, 'random', np.random.default_rng(0)) == (3, 0.5, 0)    # Webots runs it
+    with pytest.raises(MazeError, match=r'^out.xml: start \(3, 0.5\) is outside the cell grid '
+                                        r'\(x 0..1, y 0..1\), where the tasks run$'):
+        resolve_start(outside, 'random', np.random.default_rng(0), need_cell=True)
     empty = parse_fairis_xml('<world>%s<startPositions/></world>' % walls, name='empty.xml')
     with pytest.raises(MazeError, match='no start positions'):
         resolve_start(empty, 'random', np.random.default_rng(0))
     assert resolve_start(empty, 'cell:1', np.random.default_rng(0)) == (0.5, 0.5, math.pi / 2)
+    gridless = load_world('no_walls')
+    assert resolve_start(gridless, 'index:1', np.random.default_rng(0)) == gridless.starts[1]
+    with pytest.raises(MazeError, match='^no_walls: no walls, so there is no cell grid, which a task needs$'):
+        check_start(gridless, gridless.starts[0], need_cell=True)
 
 
 def test_check_start_rejects_a_footprint_on_a_wall_or_a_landmark():
@@ -194,8 +251,8 @@ def test_check_start_rejects_a_footprint_on_a_wall_or_a_landmark():
         check_start(world, StartPose(-2.3, 2.3, 0.0))
     with pytest.raises(MazeError, match=r'start \(-2.4, 2.4\) overlaps wall #1 .*, wall #3 .*, landmark #1'):
         check_start(world, StartPose(-2.4, 2.4, 0.0))
-    with pytest.raises(MazeError, match='outside the arena'):
-        check_start(world, StartPose(2.5, 0.0, 0.0))
+    with pytest.raises(MazeError, match='outside the cell grid'):
+        check_start(world, StartPose(2.5, 0.0, 0.0), need_cell=True)
 
 
 def test_resolve_start_applies_check_start_to_every_kind_of_start():
@@ -211,11 +268,11 @@ def test_resolve_start_applies_check_start_to_every_kind_of_start():
             resolve_start(world, spec, rng)
 
 
-@pytest.mark.parametrize('name', ['task1', 'task2'])
+@pytest.mark.parametrize('name', ['task1', 'task2', 'task1_walls', 'thick_walls', 'open_world'])
 def test_every_course_start_and_cell_centre_is_a_valid_start(name):
     world = load_world(name)
     for pose in world.starts:
-        assert check_start(world, pose) == pose
+        assert check_start(world, pose, need_cell=True) == pose
     for x, y in world.cell_centers():
         check_start(world, StartPose(x, y, 0.0))
 

@@ -81,7 +81,7 @@ def test_batch_task2_columns_and_totals(tmp_path, capsys):
 
 @pytest.mark.parametrize('task', ['1', '2'])
 @pytest.mark.parametrize('start, message', [
-    ((7, 7), 'w.xml: start (7, 7) is outside the arena'),
+    ((7, 7), 'w.xml: start (7, 7) is outside the cell grid (x -2.5..2.5, y -2.5..2.5), where the tasks run'),
     ((0, 2.45), 'w.xml: start (0, 2.45) overlaps wall #3 (2.5, 2.5)-(-2.5, 2.5) (the robot is a disc of '
                 'radius 0.12 m)'),
     ((-2.3, 2.3), 'w.xml: start (-2.3, 2.3) overlaps landmark #1 at (-2.5, 2.5) (the robot is a disc of '

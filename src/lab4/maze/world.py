@@ -3,8 +3,13 @@
 A world comes from a FAIRIS maze XML file (`load_fairis_xml`), from one of the package's own world
 files under data/worlds/ (`load_world('task1')`, YAML, see data/worlds/README.md), or is built
 directly (`World(...)`).
-Cells are square (1 m in the course mazes), numbered 1..rows*cols row-major from the north-west
-corner; the arena is the bounding box of the walls. Nothing here assumes 5x5.
+Any FAIRIS world loads and simulates: walls of any width, worlds open beyond their walls, walls and
+starts anywhere, no walls at all. The cell grid the tasks need is derived where the world has one:
+the space inside the outermost walls (their inner faces) spans a whole number of square cells (1 m
+in the course mazes), and every other wall lies along a cell edge and is thin enough for the robot
+to stand at the centres beside it. Cells are numbered 1..rows*cols row-major from the north-west
+corner. A world without a grid has rows = cols = 0 and `grid_problem` says why in one line
+(`require_grid` raises it). Nothing here assumes 5x5.
 """
 import math
 import os
@@ -21,6 +26,7 @@ WORLDS_DIR = package_path('data', 'worlds')
 DEFAULT_WALL_WIDTH = 0.012
 LANDMARK_RADIUS = 0.25
 MAX_CELLS_PER_SIDE = 100    # the wall table and the planners hold arrays over all cells
+LATTICE_TOLERANCE = 0.05    # share of a cell by which a wall may miss its cell edge
 
 Wall = namedtuple('Wall', 'x1 y1 x2 y2 width')
 Landmark = namedtuple('Landmark', 'x y height color radius')   # color: (r, g, b) in 0..1
@@ -49,27 +55,71 @@ class World(object):
         self.starts = tuple(starts)
         self.cell_size = float(cell_size)
         self.name = name
-        if not self.walls:
-            raise MazeError('%s: no walls, so there is no arena' % name)
         if not self.cell_size > 0:
             raise MazeError('%s: cell size %g m; it must be > 0' % (name, self.cell_size))
-        self.wall_segments = np.array([w[:4] for w in self.walls], dtype=float)   # (n, 4) x1, y1, x2, y2
+        self.wall_segments = np.array([w[:4] for w in self.walls], dtype=float).reshape(-1, 4)
         self.wall_segments.flags.writeable = False
+        self.wall_widths = np.array([w.width for w in self.walls], dtype=float)
         self._check_walls()
-        seg = self.wall_segments
-        self.x_min, self.x_max = float(seg[:, [0, 2]].min()), float(seg[:, [0, 2]].max())
-        self.y_min, self.y_max = float(seg[:, [1, 3]].min()), float(seg[:, [1, 3]].max())
-        cols = (self.x_max - self.x_min) / self.cell_size
-        rows = (self.y_max - self.y_min) / self.cell_size
-        if not (cols <= MAX_CELLS_PER_SIDE and rows <= MAX_CELLS_PER_SIDE):
-            raise MazeError('%s: the walls span %.3g x %.3g m, more than the %d x %d cells of %.3g m '
-                            'a world may have' % (name, self.x_max - self.x_min, self.y_max - self.y_min,
-                                                  MAX_CELLS_PER_SIDE, MAX_CELLS_PER_SIDE, self.cell_size))
-        if min(cols, rows) < 1 or abs(cols - round(cols)) > 1e-6 or abs(rows - round(rows)) > 1e-6:
-            raise MazeError('%s: the walls span %.3g x %.3g m, not a whole number of %.3g m cells'
-                            % (name, self.x_max - self.x_min, self.y_max - self.y_min, self.cell_size))
-        self.cols, self.rows = int(round(cols)), int(round(rows))
+        self.grid_problem = self._derive_grid()
+        if self.grid_problem:
+            self.cols = self.rows = 0
+            self.x_min = self.x_max = self.y_min = self.y_max = None
         self.wall_table = self._compute_wall_table()
+
+    @property
+    def has_grid(self):
+        return self.grid_problem is None
+
+    def require_grid(self, who='this task'):
+        """MazeError (one line: why, and who needs it) when the world has no cell grid."""
+        if self.grid_problem:
+            raise MazeError('%s: %s, so there is no cell grid, which %s needs'
+                            % (self.name, self.grid_problem, who))
+
+    def _derive_grid(self):
+        """Set the grid (x_min, x_max, y_min, y_max, cols, rows); None, or why there is none."""
+        if not self.walls:
+            return 'no walls'
+        seg, half, cell = self.wall_segments, self.wall_widths / 2.0, self.cell_size
+        box = []
+        for axis in (0, 1):
+            sides = _axis_sides(seg, half, axis)
+            box.append(_whole_cells(sides, cell))
+            if box[-1] is None:
+                (lo, inset_lo), (hi, inset_hi) = sides
+                return ('the space inside the walls spans %.4g m (between the centre lines %.4g m) '
+                        'along %s, not a whole number of %.3g m cells'
+                        % (hi - inset_hi - lo - inset_lo, hi - lo, 'xy'[axis], cell))
+        (self.x_min, self.x_max, self.cols), (self.y_min, self.y_max, self.rows) = box
+        if not (self.cols <= MAX_CELLS_PER_SIDE and self.rows <= MAX_CELLS_PER_SIDE):
+            return ('the walls enclose %d x %d cells of %.3g m, more than the %d x %d a grid may have'
+                    % (self.cols, self.rows, cell, MAX_CELLS_PER_SIDE, MAX_CELLS_PER_SIDE))
+        for i, (x1, y1, x2, y2) in enumerate(seg):
+            problem = self._off_grid(x1, y1, x2, y2, half[i])
+            if problem:
+                return 'wall #%d (%g, %g)-(%g, %g) %s' % (i + 1, x1, y1, x2, y2, problem)
+        return None
+
+    def _off_grid(self, x1, y1, x2, y2, half):
+        """Why a wall does not fit the grid (None when it does): it must run along a cell edge,
+        thin enough for the robot at the cells' centres, or lie outside the grid (a boundary)."""
+        cell, tol = self.cell_size, LATTICE_TOLERANCE * self.cell_size
+        if x1 == x2:
+            line, lo, hi = x1, self.x_min, self.x_max
+        elif y1 == y2:
+            line, lo, hi = y1, self.y_min, self.y_max
+        else:
+            return 'is not along a cell edge (it is diagonal)'
+        if line - half >= hi - tol or line + half <= lo + tol:
+            return None      # a boundary wall: its inner face is the grid's edge or beyond
+        offset = (line - lo) / cell
+        if abs(offset - round(offset)) * cell > tol:
+            return 'is not on a cell edge (%.3g m off the %.3g m lattice)' % (
+                abs(offset - round(offset)) * cell, cell)
+        if half + ROBOT_RADIUS >= 0.5 * cell:
+            return 'is %.3g m thick: the robot cannot stand at the centres of the cells beside it' % (2 * half)
+        return None
 
     def __eq__(self, other):
         return (isinstance(other, World) and self.walls == other.walls
@@ -90,6 +140,8 @@ class World(object):
 
     def cell_centers(self):
         """(n_cells, 2) array of every cell centre, index c-1 for cell c."""
+        if not self.n_cells:
+            return np.empty((0, 2))
         return np.column_stack(self._centre(*np.divmod(np.arange(self.n_cells), self.cols)))
 
     def _centre(self, row, col):
@@ -97,7 +149,9 @@ class World(object):
         return (self.x_min + (col + 0.5) * self.cell_size, self.y_max - (row + 0.5) * self.cell_size)
 
     def cell_at(self, x, y):
-        """1-based cell containing (x, y), or None outside the arena."""
+        """1-based cell containing (x, y), or None outside the grid (or without one)."""
+        if not self.has_grid:
+            return None
         return self._cell(int(math.floor((self.y_max - y) / self.cell_size)),
                           int(math.floor((x - self.x_min) / self.cell_size)))
 
@@ -140,13 +194,13 @@ class World(object):
         return self.starts[index]
 
     def _check_cell(self, cell):
+        self.require_grid('cell %s' % cell)
         if not 1 <= cell <= self.n_cells:
             raise MazeError('%s: no cell %s (cells are 1..%d)' % (self.name, cell, self.n_cells))
 
     def _check_walls(self):
         """MazeError naming the first wall that is not a box: width <= 0 or zero length."""
-        seg = self.wall_segments
-        width = np.array([w.width for w in self.walls], dtype=float)
+        seg, width = self.wall_segments, self.wall_widths
         thin = np.flatnonzero(~(width > 0))
         point = np.flatnonzero((seg[:, 0] == seg[:, 2]) & (seg[:, 1] == seg[:, 3]))
         if thin.size:
@@ -159,18 +213,53 @@ class World(object):
                             % ((self.name, point[0] + 1) + tuple(w[:4])))
 
     def _compute_wall_table(self):
-        # An edge of a cell has a wall when a wall segment passes through the edge's midpoint.
+        # An edge of a cell has a wall when a wall comes within the robot's radius (plus the
+        # lattice tolerance) of the edge's midpoint: the robot crossing there would touch it.
+        table = np.zeros((self.n_cells, 4), dtype=bool)
+        if not self.n_cells:
+            return table
         centers = self.cell_centers()
         half = 0.5 * self.cell_size
-        table = np.zeros((self.n_cells, 4), dtype=bool)
-        seg = self.wall_segments
-        tol = 0.05 * self.cell_size + np.array([w.width for w in self.walls]) / 2.0
+        tol = ROBOT_RADIUS + LATTICE_TOLERANCE * self.cell_size + self.wall_widths / 2.0
         for d, name in enumerate(DIRECTIONS):
             dx, dy = DIRECTION_VECTORS[name]
             mid = centers + half * np.array([dx, dy])
-            dist = _point_segment_distance(mid, seg)
+            dist = _point_segment_distance(mid, self.wall_segments)
             table[:, d] = (dist <= tol[np.newaxis, :]).any(axis=1)
         return table
+
+
+def _axis_sides(seg, half, axis):
+    """((low side, inset), (high side, inset)) of the walls along one axis (0: x, 1: y). A side is
+    the centre line of the outermost wall parallel to it, inset by that wall's half width (the
+    inner face), when no other wall reaches beyond its outer face; else (an open side) the
+    outermost wall end, inset 0."""
+    coords = seg[:, [axis, axis + 2]]
+    parallel = coords[:, 0] == coords[:, 1]
+    sides = []
+    for sign in (1.0, -1.0):        # low side, then high side (mirrored)
+        c = sign * coords
+        end = c.min()
+        if parallel.any():
+            line = c[parallel, 0].min()
+            inset = half[parallel & (c[:, 0] == line)].max()
+            if end >= line - inset - 1e-9:
+                sides.append((sign * line, inset))
+                continue
+        sides.append((sign * end, 0.0))
+    return sides
+
+
+def _whole_cells(sides, cell):
+    """(low edge, high edge, n) of a whole number n >= 1 of cells between the sides: between the
+    inner faces if they are whole cells apart (thick walls), else between the centre lines (thin
+    walls: their faces sit inside the cells, as in the course mazes), else None."""
+    (lo, inset_lo), (hi, inset_hi) = sides
+    for a, b in ((lo + inset_lo, hi - inset_hi), (lo, hi)):
+        n = int(round((b - a) / cell))
+        if n >= 1 and abs(n * cell - (b - a)) <= 1e-6:
+            return a, b, n
+    return None
 
 
 def _point_segment_distance(points, segments):
@@ -302,10 +391,10 @@ def load_world(name_or_path):
     return parse_world_yaml(_read(path, 'world'), name=name[:-5] if path.startswith(WORLDS_DIR) else name)
 
 
-def resolve_start(world, spec, rng):
+def resolve_start(world, spec, rng, need_cell=False):
     """The start pose named by `spec`: 'random' (one of the file's starts, drawn with numpy
     Generator `rng`), 'index:N' (0-based into the start list) or 'cell:N' (the listed start in
-    cell N, else that cell's centre facing north)."""
+    cell N, else that cell's centre facing north); checked by check_start."""
     spec = str(spec).strip()
     kind, _, number = spec.partition(':')
     if kind == 'random' and not number:
@@ -321,14 +410,20 @@ def resolve_start(world, spec, rng):
             pose = listed[0] if listed else StartPose(center[0], center[1], math.pi / 2)
     else:
         raise MazeError('start must be random, cell:N or index:N, not %r' % spec)
-    return check_start(world, pose)
+    return check_start(world, pose, need_cell)
 
 
-def check_start(world, pose):
-    """`pose` when the robot can start there: inside the arena, its footprint (lab4.maze.collision)
-    clear of every wall and landmark; else MazeError naming the start and what it overlaps."""
-    if world.cell_at(pose.x, pose.y) is None:
-        raise MazeError('%s: start (%g, %g) is outside the arena' % (world.name, pose.x, pose.y))
+def check_start(world, pose, need_cell=False):
+    """`pose` when the robot can start there: its footprint (lab4.maze.collision) clear of every
+    wall and landmark and, with `need_cell` (a task runs), inside a cell of the world's grid;
+    else MazeError naming the start and what is wrong. Without a task a start may be anywhere,
+    as in Webots."""
+    if need_cell:
+        world.require_grid('a task')
+        if world.cell_at(pose.x, pose.y) is None:
+            raise MazeError('%s: start (%g, %g) is outside the cell grid (x %g..%g, y %g..%g), where '
+                            'the tasks run' % (world.name, pose.x, pose.y, world.x_min, world.x_max,
+                                               world.y_min, world.y_max))
     walls, landmarks = footprint_overlaps(world, pose.x, pose.y)
     if walls or landmarks:
         what = (['wall #%d (%g, %g)-(%g, %g)' % ((i + 1,) + tuple(world.walls[i][:4])) for i in walls]

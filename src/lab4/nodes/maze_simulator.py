@@ -63,7 +63,8 @@ class MazeSimNode(object):
         seed = typed_param('seed', 0)
         if seed < 0:
             raise MazeError('seed must be >= 0, not %d' % seed)
-        pose = resolve_start(self.world, rospy.get_param('~start', 'random'), np.random.default_rng(seed))
+        pose = resolve_start(self.world, rospy.get_param('~start', 'random'), np.random.default_rng(seed),
+                             need_cell=task != 'none')
         max_time = typed_param('max_time', 0.0)
         self.sim = MazeSimulation(self.world, pose, seed=seed, noise=rospy.get_param('~noise', 'default'),
                                   max_time=max_time if max_time > 0 else None, model=model)
@@ -97,9 +98,11 @@ class MazeSimNode(object):
         rospy.Subscriber('cell_probabilities', CellProbabilities, self.markers.set_cell_probabilities)
         self.service = rospy.Service('~step', Step, self._on_step)
         self.teleport_service = rospy.Service('~teleport', Teleport, self._on_teleport)
-        rospy.loginfo('maze simulator: %s in world %s (%d x %d cells), start (%.2f, %.2f, %.0f deg) in cell %s, '
-                      'seed %d, rate %s', model.label, self.world.name, self.world.rows, self.world.cols, pose.x,
-                      pose.y, np.degrees(pose.theta), self.world.cell_at(pose.x, pose.y), seed,
+        rospy.loginfo('maze simulator: %s in world %s (%s), start (%.2f, %.2f, %.0f deg) in cell %s, '
+                      'seed %d, rate %s', model.label, self.world.name,
+                      '%d x %d cells' % (self.world.rows, self.world.cols) if self.world.has_grid
+                      else 'no cell grid: %s' % self.world.grid_problem, pose.x, pose.y,
+                      np.degrees(pose.theta), self.world.cell_at(pose.x, pose.y), seed,
                       self.rate or 'as fast as possible')
 
     # --- commands -----------------------------------------------------------------------------

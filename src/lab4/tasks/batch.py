@@ -94,7 +94,7 @@ def format_table(columns, rows):
 
 def start_poses(world, numbers):
     """[(number, pose)] of the 1-based start numbers, each checked as maze.launch checks its start."""
-    return [(n, check_start(world, world.start(n - 1))) for n in numbers]
+    return [(n, check_start(world, world.start(n - 1), need_cell=True)) for n in numbers]
 
 
 def run_batch(task, world, starts, noise, seed, progress=None, on_row=None):

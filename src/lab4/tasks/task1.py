@@ -114,6 +114,7 @@ class Task1Controller(object):
     """Runs Task 1 on a FairisRobot in `world` (its map), sending output to a TaskReport."""
 
     def __init__(self, robot, world, report=None, settings=Task1Settings()):
+        world.require_grid('Task 1')
         if not world.landmarks:
             raise ValueError('%s has no landmarks: Task 1 localizes by landmarks' % world.name)
         if settings.distance_source not in SOURCES:

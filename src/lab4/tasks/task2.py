@@ -160,6 +160,7 @@ class Task2Controller(object):
     """Runs Task 2 on a FairisRobot in `world` (its map), sending output to a TaskReport."""
 
     def __init__(self, robot, world, report=None, settings=Task2Settings()):
+        world.require_grid('Task 2')
         if settings.min_cells < 1 or settings.move_attempts < 1:
             raise ValueError('min_cells and move_attempts must be at least 1, got %d and %d'
                              % (settings.min_cells, settings.move_attempts))
