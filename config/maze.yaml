@@ -10,6 +10,8 @@ task1_controller:
   sigma: 1.0              # m, sigma of the landmark distance model N(s; mu, sigma) (the lab's 1)
   distance_source: camera # camera (depth to the axis + lens offset) or lidar (range + radius)
   max_entries_factor: 3   # give up after this many entries per cell of the grid
+  track_sigma: 0.1        # m, distance sigma of the walk belief that decides where the robot is (measured error: median 3 mm, max 7 cm)
+  visibility_mismatch: 0.05 # likelihood factor per landmark seen from a cell whose walls hide it, or unseen where visible
   log_csv: ''             # run log CSV; empty: $ROS_HOME/lab4/task1_log.csv
   plot_png: ''            # estimated vs GPS plot; empty: $ROS_HOME/lab4/task1_log.png
 task2_controller:

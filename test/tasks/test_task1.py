@@ -75,7 +75,8 @@ def test_entry_print_and_log_row(task1):
     assert [g.split()[0] for g in grid] == ['1-5', '6-10', '11-15', '16-20', '21-25']
     assert [float(v) for v in grid[2].split()[1:]] == pytest.approx(first.probabilities[10:15], abs=6e-5)
     assert lines[8].startswith('best cell 13 at (0.00, 0.00)') and lines[8].endswith('correct')
-    assert lines[9] == 'visited 1/25: 13'
+    assert lines[9] == 'walk belief 1.0000 in cell 13 (every entry and move so far)'
+    assert lines[10] == 'visited 1/25: 13'
     row = log_row(first)
     assert set(row) == set(LOG_COLUMNS)
     assert row['best_cell'] == 13 and row['correct'] is True
@@ -110,26 +111,50 @@ def test_other_grid_size():
 
 
 class SwappedColoursAtFirst(SimRobot):
-    """Recognitions with red and yellow swapped during the first scan: a wrong first estimate."""
+    """Recognitions with red and yellow, green and blue swapped during the first scan: the
+    east-west mirror image of what the camera sees, a wrong first estimate."""
 
     def get_recognition_objects(self):
         objects = super(SwappedColoursAtFirst, self).get_recognition_objects()
         if self.get_time() > 1.2:
             return objects
-        swap = {(1.0, 0.0, 0.0): (1.0, 1.0, 0.0), (1.0, 1.0, 0.0): (1.0, 0.0, 0.0)}
+        swap = {(1.0, 0.0, 0.0): (1.0, 1.0, 0.0), (1.0, 1.0, 0.0): (1.0, 0.0, 0.0),
+                (0.0, 1.0, 0.0): (0.0, 0.0, 1.0), (0.0, 0.0, 1.0): (0.0, 1.0, 0.0)}
         return [o._replace(colors=swap.get(tuple(o.colors), o.colors)) for o in objects]
 
 
 def test_a_wrong_estimate_is_replanned_from_without_collisions(task1):
     result, _ = run(task1, 2, robot_type=SwappedColoursAtFirst)
-    first, second = result.entries[:2]
+    first = result.entries[0]
     assert first.best_cell == 4 and first.gps_cell == 2        # the mirror image of cell 2
     # ... and the run says so: the log row, the console and the count.
     assert log_row(first)['correct'] is False
-    assert format_entry(task1, first, landmark_names(task1))[-2].endswith('WRONG')
-    assert result.correct_entries == len(result.entries) - 1
-    assert second.best_cells == [second.gps_cell]              # measured right again from then on
-    assert all(e.best_cells == [e.gps_cell] for e in result.entries[1:])
+    assert format_entry(task1, first, landmark_names(task1))[-3].endswith('WRONG')
+    # The second entry measures all four landmarks right, as the first measured all four wrong:
+    # the walk belief weighs the two starts alike until a further entry settles it, for good.
+    settled = next(k for k in range(len(result.entries))
+                   if all(e.best_cells == [e.gps_cell] for e in result.entries[k:]))
+    assert settled <= 2 and result.correct_entries == len(result.entries) - settled
     assert result.finished and result.collisions == 0
-    # Cell 4 counts as visited by that first estimate and is never entered: only it is missed.
-    assert result.covered_cells == 24 and 4 not in [e.gps_cell for e in result.entries]
+    # The walk belief takes the first entry back: the walk started in cell 2, cell 4 is not marked
+    # visited for it, and the coverage misses nothing.
+    assert first.visited == [4] and result.entries[settled].visited[0] == 2
+    assert 4 not in result.entries[settled].visited
+    assert result.covered_cells == 25
+
+
+@pytest.mark.parametrize('name, cell', [('task1_walls', 13), ('task1_walls', 7), ('thick_walls', 7),
+                                        ('task2_landmarks', 13)])
+def test_among_walls_that_hide_landmarks_every_cell_is_covered_without_collisions(name, cell):
+    world = load_world(name)
+    result, _ = run(world, cell)
+    assert result.finished and result.collisions == 0 and result.covered_cells == 25
+    assert result.entries[-1].best_cells == [result.entries[-1].gps_cell]
+    if name == 'task2_landmarks':
+        # From the blind corridor the first entry fits all nine corridor cells; the walk tells.
+        assert result.entries[0].best_cells == [7, 8, 9, 12, 13, 14, 17, 18, 19]
+        settled = next(k for k in range(len(result.entries))
+                       if all(e.best_cells == [e.gps_cell] for e in result.entries[k:]))
+        assert settled <= 8 and len(result.entries) - settled >= 20
+    else:
+        assert all(e.best_cells == [e.gps_cell] for e in result.entries)

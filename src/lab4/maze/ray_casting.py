@@ -84,3 +84,21 @@ def line_of_sight(x0, y0, x1, y1, edges):
         return True
     dist = cast_rays(x0, y0, [np.arctan2(y1 - y0, x1 - x0)], edges, np.empty((0, 3)))
     return bool(dist[0] >= length)
+
+
+def segments_clear(starts, ends, edges):
+    """(n,) bool: the segment from each of `starts` (n, 2) to the matching `ends` (n, 2) crosses
+    no wall side; line_of_sight for many segments at once (from outside the walls both agree: a
+    segment that enters a rectangle crosses a side that faces its start)."""
+    starts, ends = np.asarray(starts, dtype=float), np.asarray(ends, dtype=float)
+    if not len(edges) or not len(starts):
+        return np.ones(len(starts), dtype=bool)
+    d = (ends - starts)[:, np.newaxis, :]                         # (n, 1, 2)
+    a = edges[np.newaxis, :, 0:2] - starts[:, np.newaxis, :]      # (n, m, 2)
+    e = (edges[:, 2:4] - edges[:, 0:2])[np.newaxis, :, :]        # (1, m, 2)
+    denom = d[..., 0] * e[..., 1] - d[..., 1] * e[..., 0]
+    with np.errstate(divide='ignore', invalid='ignore'):
+        t = (a[..., 0] * e[..., 1] - a[..., 1] * e[..., 0]) / denom    # along the segment
+        u = (a[..., 0] * d[..., 1] - a[..., 1] * d[..., 0]) / denom    # along the side
+    crossed = (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
+    return ~crossed.any(axis=1)

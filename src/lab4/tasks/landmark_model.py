@@ -6,12 +6,25 @@ W[c] = prod_j N(s[c, j]; mu[j], sigma) over the landmarks seen, and the probabil
 normalised over the cells. With one sigma for every landmark the best cell is the one whose
 distances are closest to the measured ones in the least-squares sense, whatever sigma is; sigma
 only sets how peaked the printed probabilities are (the lab uses 1).
+
+Among walls a landmark may be hidden from a cell. `landmark_visibility` says, from the map, which
+landmarks a spin at each cell centre shows the camera; a cell whose visible set differs from what
+was seen (a landmark seen that its walls hide, or one not seen that it shows) has its W multiplied
+by `mismatch` per such landmark. In an open arena every landmark is visible from every cell and
+every one is seen, so W is the lab's product alone.
 """
 import math
 
 import numpy as np
 
+from lab4.maze.camera import LENS_OFFSET
+from lab4.maze.ray_casting import segments_clear, wall_edges
+
 DEFAULT_SIGMA = 1.0
+DEFAULT_MISMATCH = 0.05
+# Floor of one landmark's walk likelihood: below lab4.tasks.walk_belief.CANDIDATE_RATIO, so a cell
+# one reading does not fit is no longer taken into account for the moves.
+OUTLIER = 1e-4
 
 
 def calculate_normdist(s, mu, sigma):
@@ -27,12 +40,47 @@ def cell_landmark_distances(world):
     return np.linalg.norm(centers[:, np.newaxis, :] - marks[np.newaxis, :, :], axis=2)
 
 
-def cell_likelihood(distances, measured, sigma=DEFAULT_SIGMA):
+def landmark_visibility(world, lens_offset=LENS_OFFSET):
+    """(n_cells, n_landmarks) bool: the camera of a robot spinning at the cell centre sees the
+    landmark, i.e. nothing blocks the line from the lens, turned towards the landmark, to the
+    cylinder's surface (the camera's own test, lab4.maze.camera)."""
+    centers = world.cell_centers()[:, np.newaxis, :]                                   # (c, 1, 2)
+    marks = np.array([(l.x, l.y) for l in world.landmarks], dtype=float).reshape(1, -1, 2)
+    radius = np.array([l.radius for l in world.landmarks], dtype=float).reshape(1, -1, 1)
+    toward = marks - centers
+    dist = np.linalg.norm(toward, axis=2, keepdims=True)
+    lens = centers + lens_offset * toward / dist
+    surface = lens + (dist - lens_offset - radius) / (dist - lens_offset) * (marks - lens)
+    shape = lens.shape[:2]
+    return segments_clear(lens.reshape(-1, 2), surface.reshape(-1, 2), wall_edges(world.walls)).reshape(shape)
+
+
+def cell_likelihood(distances, measured, sigma=DEFAULT_SIGMA, visible=None, mismatch=DEFAULT_MISMATCH):
     """W per cell: product over the landmarks with a finite entry in `measured` (length
-    n_landmarks, NaN where a landmark was not seen) of N(s; mu, sigma). All ones if none was seen."""
+    n_landmarks, NaN where a landmark was not seen) of N(s; mu, sigma), all ones if none was seen;
+    with `visible` (landmark_visibility), times `mismatch` for every landmark whose being seen
+    differs from its visibility from the cell."""
     measured = np.asarray(measured, dtype=float)
     seen = np.isfinite(measured)
-    return calculate_normdist(distances[:, seen], measured[np.newaxis, seen], sigma).prod(axis=1)
+    like = calculate_normdist(distances[:, seen], measured[np.newaxis, seen], sigma).prod(axis=1)
+    if visible is not None:
+        wrong = (np.asarray(visible, dtype=bool) != seen[np.newaxis, :]).sum(axis=1)
+        if wrong.any():
+            like = like * mismatch ** wrong
+    return like
+
+
+def walk_likelihood(distances, measured, sigma, visible, mismatch=DEFAULT_MISMATCH, outlier=OUTLIER):
+    """P(z | cell) as the walk belief (lab4.tasks.walk_belief) takes it: per landmark seen,
+    outlier + exp(-z^2 / 2) with z = (s - mu) / sigma, so one reading the map cannot explain (a
+    misrecognised colour) costs a cell a factor `outlier`, not everything, and later entries can
+    overrule it; times `mismatch` per landmark whose being seen differs from its visibility."""
+    measured = np.asarray(measured, dtype=float)
+    seen = np.isfinite(measured)
+    z = (distances[:, seen] - measured[np.newaxis, seen]) / sigma
+    like = (outlier + np.exp(-0.5 * z * z)).prod(axis=1)
+    wrong = (np.asarray(visible, dtype=bool) != seen[np.newaxis, :]).sum(axis=1)
+    return like * mismatch ** wrong
 
 
 def normalise(weights):
@@ -44,7 +92,7 @@ def normalise(weights):
     return weights / total
 
 
-def cell_probabilities(distances, measured, sigma=DEFAULT_SIGMA):
+def cell_probabilities(distances, measured, sigma=DEFAULT_SIGMA, visible=None, mismatch=DEFAULT_MISMATCH):
     """P(cell | measured distances) with a uniform prior: normalised W."""
-    return normalise(cell_likelihood(distances, measured, sigma))
+    return normalise(cell_likelihood(distances, measured, sigma, visible, mismatch))
 

@@ -3,36 +3,45 @@
 The controller never reads the GPS or the start pose to decide anything. In every cell it enters it
 spins in place at full speed until the camera has recognised every landmark (or a full turn is
 done), takes each landmark's distance (lab4.tasks.landmark_sensing), and computes W and the cell
-probabilities (lab4.tasks.landmark_model); the best cell is where it believes it is. The first cell is the
-unknown start: this measurement localizes it. From there it follows a lawnmower walk
-(lab4.tasks.coverage_planner) with encoders and compass (lab4.tasks.navigation), marking cells visited by
-the best cell, until every cell is visited. Should the estimate ever differ from the cell the walk
-expected, it plans the rest again from the estimate. The GPS is read once per entry only to report,
-beside the estimate, where the robot really is.
+probabilities (lab4.tasks.landmark_model), the lab's measurement. Landmarks that the map's walls hide
+from a cell are expected unseen there, so W uses only what the camera can see. The first cell is the
+unknown start. Where it is, is decided over the whole walk (lab4.tasks.walk_belief): every entry's
+distances, at the camera's own precision (track_sigma), and the moves between entries; in an open
+arena that is the best cell of W, among walls it tells apart the cells a single entry cannot. From
+there it follows a lawnmower walk over the cell graph of the map (lab4.tasks.coverage_planner) with
+encoders and compass (lab4.tasks.navigation), visiting every reachable cell; while the robot may be
+in more than one cell, it makes only moves that are open from all of them, so it never drives into
+a wall. Should the estimate ever differ from the cell the walk expected, it plans the rest again
+from the estimate. The GPS is read once per entry only to report, beside the estimate, where the
+robot really is.
 """
 from collections import namedtuple
 
 import numpy as np
 
-from lab4.tasks.cell_filter import best_cells
-from lab4.tasks.coverage_planner import direction_between, plan_coverage
-from lab4.tasks.landmark_model import DEFAULT_SIGMA, cell_landmark_distances, cell_probabilities
+from lab4.maze.world import DIRECTIONS
+from lab4.tasks.coverage_planner import CoverageGraph, direction_between, plan_coverage
+from lab4.tasks.landmark_model import (DEFAULT_MISMATCH, DEFAULT_SIGMA, cell_landmark_distances,
+                                       cell_likelihood, landmark_visibility, normalise, walk_likelihood)
 from lab4.tasks.landmark_sensing import SOURCES, rotation_to_see, spin_scan
 from lab4.tasks.log import TaskReport, format_cell_grid, plot_positions
 from lab4.tasks.navigation import HEADINGS, CellNavigator, SimulationEnded, angle_diff
+from lab4.tasks.walk_belief import WalkBelief
 
-Task1Settings = namedtuple('Task1Settings', 'sigma distance_source max_entries_factor')
-Task1Settings.__new__.__defaults__ = (DEFAULT_SIGMA, 'camera', 3)
+Task1Settings = namedtuple('Task1Settings', 'sigma distance_source max_entries_factor track_sigma '
+                                            'visibility_mismatch')
+Task1Settings.__new__.__defaults__ = (DEFAULT_SIGMA, 'camera', 3, 0.1, DEFAULT_MISMATCH)
 
 Task1Entry = namedtuple('Task1Entry', [
     'index',            # 1 for the start cell, then one per cell entered
     'sim_time',         # s
     'distances',        # (n_landmarks,) measured, NaN where not seen
-    'probabilities',    # (n_cells,) P(cell | this entry's distances)
-    'best_cells',       # cells tied for the maximum
+    'probabilities',    # (n_cells,) P(cell | this entry's distances): the lab's normalised W
+    'belief',           # (n_cells,) P(cell | every entry and move so far): where the robot is
+    'best_cells',       # cells tied for the maximum of belief
     'best_cell',        # the one the controller takes (the lowest tied number)
     'estimate',         # (x, y) centre of best_cell
-    'visited',          # cells visited so far by estimate, in visiting order
+    'visited',          # cells visited so far by the estimated walk, in visiting order
     'gps',              # (x, y) for comparison only
     'gps_cell',         # the cell the GPS is in (None outside the arena)
     'collisions',       # contacts so far
@@ -56,7 +65,8 @@ def is_correct(entry):
 
 class Task1Result(namedtuple('Task1Result', 'entries finished reason visited cells_total collisions '
                                             'sim_time')):
-    """How a Task 1 run ended; `visited` is the robot's own (estimated) set."""
+    """How a Task 1 run ended; `visited` is the robot's own (estimated) set, `cells_total` the
+    number of cells reachable from where it ended (every cell in the course mazes)."""
 
     @property
     def revisits(self):
@@ -91,6 +101,8 @@ def format_entry(world, entry, landmark_names):
         entry.best_cell, entry.estimate[0], entry.estimate[1],
         entry.probabilities[entry.best_cell - 1], ties, entry.gps[0], entry.gps[1], gps_cell,
         'correct' if is_correct(entry) else 'WRONG'))
+    lines.append('walk belief %.4f in cell %d (every entry and move so far)'
+                 % (entry.belief[entry.best_cell - 1], entry.best_cell))
     lines.append('visited %d/%d: %s' % (len(entry.visited), world.n_cells,
                                          ' '.join(map(str, sorted(entry.visited)))))
     return lines
@@ -120,36 +132,44 @@ class Task1Controller(object):
         if settings.distance_source not in SOURCES:
             raise ValueError('distance_source must be one of %s, not %r'
                              % (', '.join(SOURCES), settings.distance_source))
-        if not settings.sigma > 0.0 or settings.max_entries_factor < 1:
-            raise ValueError('sigma must be > 0 and max_entries_factor >= 1')
+        if not (settings.sigma > 0.0 and settings.track_sigma > 0.0) or settings.max_entries_factor < 1:
+            raise ValueError('sigma and track_sigma must be > 0 and max_entries_factor >= 1')
+        if not 0.0 <= settings.visibility_mismatch <= 1.0:
+            raise ValueError('visibility_mismatch must be in [0, 1], not %r' % settings.visibility_mismatch)
         self.robot, self.world = robot, world
         self.report = report or TaskReport()
         self.settings = settings
         # Motion on encoders and compass only, as the lab asks: the lidar never ends a drive.
         self.navigator = CellNavigator(robot, world.cell_size, lidar=False)
         self.distances = cell_landmark_distances(world)
+        self.visible = landmark_visibility(world)
+        self.graph = CoverageGraph(world)
         self.names = landmark_names(world)
+        self.belief = WalkBelief(world)
         self.entries, self.visited = [], []
 
     def run(self):
-        """Localize, then cover every cell; Task1Result (its final line is also reported)."""
+        """Localize, then cover every reachable cell; Task1Result (its final line is also reported)."""
         reason, plan = '', []
         limit = self.settings.max_entries_factor * self.world.n_cells
         try:
             self.navigator.step(0.0, 0.0)       # one standing step: every sensor has a reading
             cell = self._enter(None, None)
-            while len(self.visited) < self.world.n_cells:
+            while len(self.visited) < len(self.graph.reachable(cell)):
                 if len(self.entries) >= limit:
                     reason = 'gave up after %d entries' % len(self.entries)
                     break
-                if not plan or plan[0] != cell:
+                if len(plan) < 2 or plan[0] != cell:
                     plan = plan_coverage(self.world, cell, self.visited)
                     if len(plan) < 2:
                         reason = 'no unvisited cell reachable from cell %d' % cell
                         break
-                direction = direction_between(self.world, plan[0], plan[1])
+                direction = self._safe_direction(direction_between(self.world, plan[0], plan[1]))
+                if direction != direction_between(self.world, plan[0], plan[1]):
+                    plan = [cell, self.world.neighbour(cell, direction)]
                 following = plan[2] if len(plan) > 2 else None
                 self.navigator.move(direction)
+                self.belief.move(direction)
                 plan = plan[1:]
                 cell = self._enter(plan[0], direction_between(self.world, plan[0], following)
                                    if following is not None else None)
@@ -158,12 +178,32 @@ class Task1Controller(object):
         collisions = self.robot.get_collision_count()
         if not reason and collisions:
             reason = '%d collisions' % collisions
-        finished = not reason and len(self.visited) == self.world.n_cells
-        result = Task1Result(self.entries, finished, reason, list(self.visited), self.world.n_cells,
+        total = len(self.graph.reachable(self.visited[-1])) if self.visited else self.world.n_cells
+        finished = not reason and len(self.visited) == total
+        result = Task1Result(self.entries, finished, reason, list(self.visited), total,
                              collisions, self.robot.get_time())
         self.report.finish(result)
         self.report.line(result.final_line())
         return result
+
+    def _safe_direction(self, planned):
+        """`planned` when it is open from every cell the robot may be in; else the first
+        direction that is (one leading the best cell to a cell not yet visited first, then one
+        that does not go back); else, with no such direction, the one open from the most belief."""
+        candidates = self.belief.candidates()
+        if len(candidates) == 1:
+            return planned
+        best = self.belief.best_cells()[0]
+        open_from = {d: [c for c in candidates if self.graph.moves[c].get(d)] for d in DIRECTIONS}
+        safe = [d for d in DIRECTIONS if len(open_from[d]) == len(candidates)]
+        if planned in safe:
+            return planned
+        if safe:
+            # Not back where it came from: going on shows new cells, which tell the candidates apart.
+            back = {'W': 'E', 'E': 'W', 'N': 'S', 'S': 'N'}.get(self.belief.moves[-1] if self.belief.moves else None)
+            return sorted(safe, key=lambda d: (self.graph.moves[best].get(d) in self.visited, d == back))[0]
+        belief = self.belief.cell_belief()
+        return max(DIRECTIONS, key=lambda d: sum(belief[c - 1] for c in open_from[d]))
 
     def _scan(self, expected_cell, next_direction):
         """Spin until every landmark was recognised or a full turn is done; the distances.
@@ -190,15 +230,18 @@ class Task1Controller(object):
     def _enter(self, expected_cell, next_direction):
         """Measure in the current cell, report the entry; the best cell."""
         measured = self._scan(expected_cell, next_direction)
-        probs = cell_probabilities(self.distances, measured, self.settings.sigma)
-        ties = best_cells(probs)
+        s = self.settings
+        probs = normalise(cell_likelihood(self.distances, measured, s.sigma, self.visible, s.visibility_mismatch))
+        self.belief.update(walk_likelihood(self.distances, measured, s.track_sigma, self.visible,
+                                           s.visibility_mismatch))
+        ties = self.belief.best_cells()
         cell = ties[0]
-        if cell not in self.visited:
-            self.visited.append(cell)
+        self.visited = list(dict.fromkeys(self.belief.path()))
         gps = self.robot.get_gps()
-        entry = Task1Entry(len(self.entries) + 1, self.robot.get_time(), measured, probs, ties, cell,
-                           self.world.cell_center(cell), list(self.visited), (gps[0], gps[1]),
-                           self.world.cell_at(gps[0], gps[1]), self.robot.get_collision_count())
+        entry = Task1Entry(len(self.entries) + 1, self.robot.get_time(), measured, probs,
+                           self.belief.cell_belief(), ties, cell, self.world.cell_center(cell),
+                           list(self.visited), (gps[0], gps[1]), self.world.cell_at(gps[0], gps[1]),
+                           self.robot.get_collision_count())
         self.entries.append(entry)
         for text in format_entry(self.world, entry, self.names):
             self.report.line(text)
