@@ -12,6 +12,8 @@
   <arg name="wait_for_controller" default="$(eval str(arg('task')) != 'none')"
        doc="true: the clock starts with the first step call (lockstep); default: true with a task"/>
   <arg name="world_used" value="$(eval arg('world') or ('task2' if str(arg('task')) == '2' else 'task1'))"/>
+  <!-- arg() turns "true"/"false" into booleans, hence str().lower(). -->
+  <arg name="show_rviz" value="$(eval str(arg('rviz')).lower() == 'true' or (str(arg('rviz')).lower() == 'auto' and optenv('DISPLAY', '') != ''))"/>
 
   <!-- Debian's ROS runs on /usr/bin/python3; scripts use #!/usr/bin/env python3. -->
   <env name="PATH" value="/usr/bin:$(env PATH)"/>
@@ -49,6 +51,5 @@
     <param name="launch_dir" value="$(optenv PWD)"/>
   </node>
 
-  <node if="$(eval arg('rviz') == 'true' or (arg('rviz') == 'auto' and optenv('DISPLAY', '') != ''))"
-        pkg="rviz" type="rviz" name="rviz" args="-d $(find lab4)/config/maze.rviz"/>
+  <node if="$(arg show_rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find lab4)/config/maze.rviz"/>
 </launch>

@@ -190,7 +190,7 @@ def test_package_worlds_equal_the_fairis_files(course_data, name, xml):
 def test_package_worlds_differ_from_each_other():
     assert load_world('task1') != load_world('task2')
     assert package_worlds() == ['no_walls', 'off_lattice', 'open_world', 'task1', 'task1_walls',
-                                'task2', 'thick_walls']
+                                'task2', 'task2_landmarks', 'thick_walls']
 
 
 def test_unknown_world_and_bad_yaml(tmp_path):
