@@ -1,4 +1,5 @@
 import csv
+import multiprocessing
 
 import pytest
 
@@ -116,7 +117,7 @@ def test_ctrl_c_is_one_line_and_status_130(tmp_path, capsys, monkeypatch, with_c
         return {c: 0 for c in TASKS['1'].columns[1:]}
     monkeypatch.setitem(TASKS, '1', TASKS['1']._replace(run=run))
     out = tmp_path / 'out.csv'
-    argv = ['--task', '1', '--starts', '3,5,7'] + (['--csv', str(out)] if with_csv else [])
+    argv = ['--task', '1', '--starts', '3,5,7', '--jobs', '1'] + (['--csv', str(out)] if with_csv else [])
     assert main(argv) == 130
     stdout, stderr = capsys.readouterr()
     assert stdout == '' and 'Traceback' not in stderr
@@ -126,3 +127,35 @@ def test_ctrl_c_is_one_line_and_status_130(tmp_path, capsys, monkeypatch, with_c
         with open(str(out), newline='') as f:
             assert [r['start_cell'] for r in csv.DictReader(f)] == ['3']
 
+
+
+@pytest.mark.parametrize('task', ['1', '2'])
+def test_jobs_give_the_serial_output_byte_for_byte(tmp_path, capsys, task):
+    outputs = []
+    for jobs in ('1', '3'):
+        out = tmp_path / ('jobs%s.csv' % jobs)
+        assert main(['--task', task, '--starts', '2,13,24,7', '--noise', 'noisy', '--jobs', jobs,
+                     '--csv', str(out)]) == 0
+        stdout, stderr = capsys.readouterr()
+        progress = [line.split(': ', 1)[0] for line in stderr.splitlines()]
+        assert progress == ['[1/4] start 2 (cell 2)', '[2/4] start 13 (cell 13)', '[3/4] start 24 (cell 24)',
+                            '[4/4] start 7 (cell 7)']                # in start order, whatever ends first
+        outputs.append((out.read_bytes(), stdout))
+    assert outputs[0] == outputs[1]
+
+
+def test_ctrl_c_with_workers_stops_them_and_keeps_the_finished_rows(tmp_path, capsys, monkeypatch):
+    import lab4.tasks.batch as batch
+    write_row = batch.LiveCsv.write_row
+
+    def write_then_interrupt(self, values):      # Ctrl-C reaches the parent once the second row is out
+        write_row(self, values)
+        if self.rows == 2:
+            raise KeyboardInterrupt
+    monkeypatch.setattr(batch.LiveCsv, 'write_row', write_then_interrupt)
+    out = tmp_path / 'out.csv'
+    assert main(['--task', '1', '--starts', '3,5,7,9', '--jobs', '2', '--csv', str(out)]) == 130
+    assert capsys.readouterr().err.splitlines()[-1] == 'interrupted after 2 of 4 runs; %s has the finished runs' % out
+    with open(str(out), newline='') as f:
+        assert [r['start_cell'] for r in csv.DictReader(f)] == ['3', '5']
+    assert multiprocessing.active_children() == []      # the workers are stopped

@@ -33,3 +33,14 @@ def non_negative_int(text):
     if value < 0:
         raise argparse.ArgumentTypeError('must be a whole number >= 0, not %r' % text)
     return value
+
+
+def positive_int(text):
+    """argparse type: a whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError('must be a whole number >= 1, not %r' % text)
+    return value

@@ -68,11 +68,12 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
         cx, cy, r = circles[:, 0] - x, circles[:, 1] - y, circles[:, 2]
         along = dx * cx + dy * cy
         disc = along * along - (cx * cx + cy * cy - r * r)
-        ray, circle = np.nonzero(disc >= 0.0)            # few: a circle spans a few rays
-        inside = cx * cx + cy * cy < r * r                # from inside a circle: its far side
-        t = along[ray, circle] + np.where(inside[circle], 1.0, -1.0) * np.sqrt(disc[ray, circle])
-        ahead = t >= 0.0
-        np.minimum.at(best, ray[ahead], t[ahead])
+        hit = disc >= 0.0
+        if hit.any():
+            inside = cx * cx + cy * cy < r * r            # from inside a circle: its far side
+            t = along + np.where(inside, 1.0, -1.0) * np.sqrt(np.where(hit, disc, 0.0))
+            t[~hit | (t < 0.0)] = np.inf
+            best = np.minimum(best, t.min(axis=1))
     best[best > max_range] = np.inf
     return best
 

@@ -8,9 +8,11 @@ Two ways to advance time:
   inside step calls, by the requested number of 32 ms steps with the velocities in the request, and
   the reply carries the sensors after the last step, so a controller never misses a step however
   fast it runs. With `~wait_for_controller` the node does not free-run before that first call.
-Every step, in both modes, publishes all sensors and /clock; rviz markers go out at most
-`~display_rate` times per wall second. `~teleport` (lab4/Teleport) puts the robot at a pose, as
-FAIRIS's teleport_robot does. `~robot` is the robot generation (lab4.maze.robots: rosbot, hambot).
+Every step publishes each sensor topic that has a subscriber. /clock and tf go out every step when
+free-running and, like the rviz markers, at most `~display_rate` times per wall second in
+lockstep (and while waiting), where the step replies carry the time. `~teleport` (lab4/Teleport)
+puts the robot at a pose, as FAIRIS's teleport_robot does. `~robot` is the robot generation
+(lab4.maze.robots: rosbot, hambot).
 """
 import copy
 import sys
@@ -211,10 +213,18 @@ class MazeSimNode(object):
         return self._state[1]
 
     def publish_step(self):
+        """The step's topics. Sensor topics go out every step, each only while someone subscribes
+        (a topic-driven controller reads them all). The display topics (/clock, tf, markers) go
+        out every step when free-running, where /clock is the only clock, and at most
+        ~display_rate times per wall second in lockstep, where the step replies carry the time:
+        a controller stepping at 60 x real time leaves no per-step work that nobody reads."""
         sim = self.sim
         stamp = rospy.Time.from_sec(sim.time)
-        self.pub_clock.publish(Clock(clock=stamp))
-        # Heavy messages are only built for subscribers. LaserScan runs counter-clockwise from
+        display = self._display_due()
+        if display or not self.lockstep:
+            self.pub_clock.publish(Clock(clock=stamp))
+            self.pub_tf(stamp)
+        # Messages are only built for subscribers. LaserScan runs counter-clockwise from
         # angle_min: ranges[j] is FAIRIS ray n - 1 - j.
         if self.pub_state.get_num_connections():
             self.pub_state.publish(self.state_msg())
@@ -225,10 +235,14 @@ class MazeSimNode(object):
                 angle_max=float(angles[0]), angle_increment=float(angles[0] - angles[1]),
                 time_increment=0.0, scan_time=STEP_SECONDS, range_min=model.lidar_min_range,
                 range_max=model.lidar_max_range, ranges=sim.lidar()[::-1].tolist()))
-        self.pub_encoders.publish(JointState(header=self.header(self.robot_frame), name=list(sim.model.wheel_names),
-                                             position=list(sim.encoders), velocity=list(sim.wheels)))
-        self.pub_compass.publish(Float64(sim.compass()))
-        self.pub_gps.publish(PointStamped(header=self.header(self.frame), point=Point(*sim.gps())))
+        if self.pub_encoders.get_num_connections():
+            self.pub_encoders.publish(JointState(header=self.header(self.robot_frame),
+                                                 name=list(sim.model.wheel_names),
+                                                 position=list(sim.encoders), velocity=list(sim.wheels)))
+        if self.pub_compass.get_num_connections():
+            self.pub_compass.publish(Float64(sim.compass()))
+        if self.pub_gps.get_num_connections():
+            self.pub_gps.publish(PointStamped(header=self.header(self.frame), point=Point(*sim.gps())))
         if self.pub_recognitions.get_num_connections():
             self.pub_recognitions.publish(Recognitions(header=self.header(self.robot_frame),
                                                        objects=recognition_msgs(sim.recognitions())))
@@ -236,9 +250,9 @@ class MazeSimNode(object):
             rospy.logwarn('collision %d at (%.2f, %.2f), t = %.2f s', sim.collisions, sim.x, sim.y, sim.time)
             self.collisions_logged = sim.collisions
             self.pub_collisions.publish(UInt32(sim.collisions))
-        self.pub_tf(stamp)
         self.markers.add_trail_point(sim.gps())
-        self._display()
+        if display:
+            self.markers.publish_dynamic(sim.pose, stamp)
 
     def pub_tf(self, stamp):
         t = TransformStamped()
@@ -247,10 +261,18 @@ class MazeSimNode(object):
         t.transform.rotation = yaw_quaternion(self.sim.theta)
         self.tf.sendTransform(t)
 
-    def _display(self):
+    def _display_due(self):
+        """True at most once per display period (wall time): the display topics go out then."""
         now = time.time()
-        if now - self._last_display >= self.display_period:
-            self._last_display = now
+        if now - self._last_display < self.display_period:
+            return False
+        self._last_display = now
+        return True
+
+    def _display(self):
+        if self._display_due():
+            self.pub_clock.publish(Clock(clock=rospy.Time.from_sec(self.sim.time)))
+            self.pub_tf(rospy.Time.from_sec(self.sim.time))
             self.markers.publish_dynamic(self.sim.pose, rospy.Time.from_sec(self.sim.time))
 
 

@@ -1,22 +1,27 @@
 """Run a maze task from many starts in one process on the in-process simulator (no roslaunch).
 
     rosrun lab4 task_batch --task 1 --world NAME|PATH [--starts all|N,M,..] [--noise default|noisy]
-                           [--seed S] [--csv OUT]
+                           [--seed S] [--csv OUT] [--jobs J]
 
 Starts are numbered 1.. in the world's start list (the course mazes list one per cell, in cell
-order, so start N is in cell N). Run k uses seed S + N, so a run repeats exactly on its own. Prints
+order, so start N is in cell N). Run k uses seed S + N, so a run repeats exactly on its own, and
+the runs go to J worker processes (default: one per core) whose rows come back in start order: the
+output is the same, byte for byte, whatever J is. Prints
 one table row per run and a totals line on stdout, writes the same rows as CSV to OUT, and shows
 progress on stderr. Each task registers its columns, its run and its totals in TASKS. Every start
 is checked as maze.launch checks its start (lab4.maze.world.check_start) before the first run.
 Ctrl-C ends the batch with one line and exit status 130; OUT keeps the finished runs.
 """
+import multiprocessing
+import os
+import signal
 import sys
 import time
 from collections import namedtuple
 
 import numpy as np
 
-from lab4.common.command_line import Parser, non_negative_int
+from lab4.common.command_line import Parser, non_negative_int, positive_int
 from lab4.common.live_csv import LiveCsv
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
@@ -97,22 +102,58 @@ def start_poses(world, numbers):
     return [(n, check_start(world, world.start(n - 1), need_cell=True)) for n in numbers]
 
 
-def run_batch(task, world, starts, noise, seed, progress=None, on_row=None):
-    """Row dicts of one run per (start number, pose) of `starts`; on_row(row) as each run ends."""
+def run_one(task, world, number, pose, noise, seed):
+    """(row dict, wall seconds) of one run from start `number` at `pose`, seeded seed + number."""
+    robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise, max_time=MAX_SIM_TIME))
+    began = time.time()
+    row = {'start_cell': world.cell_at(pose.x, pose.y)}
+    row.update(task.run(robot, world))
+    return row, time.time() - began
+
+
+_WORKER = {}        # a worker process's batch: task, world, noise, seed
+
+
+def _start_worker(task, world, noise, seed):
+    # Ctrl-C is the parent's to handle: it stops the pool and keeps the finished rows.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _WORKER.update(task=task, world=world, noise=noise, seed=seed)
+
+
+def _run_in_worker(start):
+    w = _WORKER
+    return run_one(w['task'], w['world'], start[0], start[1], w['noise'], w['seed'])
+
+
+def default_jobs():
+    """Worker processes by default: the cores this process may run on."""
+    return len(os.sched_getaffinity(0))
+
+
+def run_batch(task, world, starts, noise, seed, progress=None, on_row=None, jobs=1):
+    """Row dicts of one run per (start number, pose) of `starts`, in that order; on_row(row) as
+    each comes in. With jobs > 1 the runs go to that many forked worker processes."""
+    pool = None
+    if jobs > 1 and len(starts) > 1:
+        pool = multiprocessing.get_context('fork').Pool(min(jobs, len(starts)), _start_worker,
+                                                        (task, world, noise, seed))
+        results = pool.imap(_run_in_worker, starts)
+    else:
+        results = (run_one(task, world, number, pose, noise, seed) for number, pose in starts)
     rows = []
-    for k, (number, pose) in enumerate(starts, 1):
-        robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise,
-                                        max_time=MAX_SIM_TIME))
-        began = time.time()
-        row = {'start_cell': world.cell_at(pose.x, pose.y)}
-        row.update(task.run(robot, world))
-        rows.append(row)
-        if on_row:
-            on_row(row)
-        if progress:
-            progress('[%d/%d] start %d (cell %s): %s, %.1f s wall'
-                     % (k, len(starts), number, row['start_cell'],
-                        ' '.join('%s=%s' % (c, row[c]) for c in task.columns[1:]), time.time() - began))
+    try:
+        for k, ((number, _), (row, wall)) in enumerate(zip(starts, results), 1):
+            rows.append(row)
+            if on_row:
+                on_row(row)
+            if progress:
+                progress('[%d/%d] start %d (cell %s): %s, %.1f s wall'
+                         % (k, len(starts), number, row['start_cell'],
+                            ' '.join('%s=%s' % (c, row[c]) for c in task.columns[1:]), wall))
+    finally:
+        if pool is not None:
+            pool.terminate()
+            pool.join()
     return rows
 
 
@@ -125,6 +166,8 @@ def main(argv=None):
                         % ', '.join(sorted(NOISE_PROFILES)))
     parser.add_argument('--seed', type=non_negative_int, default=0, help='base seed (run N uses seed + N)')
     parser.add_argument('--csv', help='write the table as CSV here too')
+    parser.add_argument('--jobs', type=positive_int, default=default_jobs(),
+                        help='worker processes (default: %d, the cores here); the output is the same for any' % default_jobs())
     args = parser.parse_args(argv)
     if args.task not in TASKS:
         parser.error('unknown task %r (tasks: %s)' % (args.task, ', '.join(sorted(TASKS))))
@@ -149,7 +192,8 @@ def main(argv=None):
             out.write_row([row[c] for c in task.columns])
     try:
         rows = run_batch(task, world, starts, args.noise, args.seed,
-                         progress=lambda text: print(text, file=sys.stderr, flush=True), on_row=on_row)
+                         progress=lambda text: print(text, file=sys.stderr, flush=True), on_row=on_row,
+                         jobs=args.jobs)
     except ValueError as err:      # a world the task cannot run in (e.g. no landmarks for Task 1)
         parser.error(str(err))
     except KeyboardInterrupt:
