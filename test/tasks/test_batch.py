@@ -159,3 +159,17 @@ def test_ctrl_c_with_workers_stops_them_and_keeps_the_finished_rows(tmp_path, ca
     with open(str(out), newline='') as f:
         assert [r['start_cell'] for r in csv.DictReader(f)] == ['3', '5']
     assert multiprocessing.active_children() == []      # the workers are stopped
+
+
+def test_the_script_runs_its_workers_without_running_itself_again(tmp_path):
+    # Spawned workers import the script as their main module: it must not start a batch then.
+    import os
+    import subprocess
+    import sys
+    script = os.path.join(os.path.dirname(__file__), '..', '..', 'scripts', 'task_batch')
+    out = tmp_path / 'out.csv'
+    done = subprocess.run([sys.executable, script, '--task', '1', '--starts', '1,25', '--jobs', '2',
+                           '--csv', str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120)
+    assert done.returncode == 0, done.stderr.decode()
+    assert done.stdout.decode().splitlines()[-1].startswith('totals: 2 runs, full coverage on 2')
+    assert len(out.read_text().splitlines()) == 3

@@ -132,11 +132,13 @@ def default_jobs():
 
 def run_batch(task, world, starts, noise, seed, progress=None, on_row=None, jobs=1):
     """Row dicts of one run per (start number, pose) of `starts`, in that order; on_row(row) as
-    each comes in. With jobs > 1 the runs go to that many forked worker processes."""
+    each comes in. With jobs > 1 the runs go to that many worker processes."""
     pool = None
     if jobs > 1 and len(starts) > 1:
-        pool = multiprocessing.get_context('fork').Pool(min(jobs, len(starts)), _start_worker,
-                                                        (task, world, noise, seed))
+        # Spawned, not forked: a fork of a process with threads (rospy's, a test runner's) can
+        # inherit a lock held by one of them and hang.
+        pool = multiprocessing.get_context('spawn').Pool(min(jobs, len(starts)), _start_worker,
+                                                         (task, world, noise, seed))
         results = pool.imap(_run_in_worker, starts)
     else:
         results = (run_one(task, world, number, pose, noise, seed) for number, pose in starts)
