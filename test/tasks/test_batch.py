@@ -166,10 +166,12 @@ def test_the_script_runs_its_workers_without_running_itself_again(tmp_path):
     import os
     import subprocess
     import sys
-    script = os.path.join(os.path.dirname(__file__), '..', '..', 'scripts', 'task_batch')
+    package = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..')
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(package, 'src')] + sys.path))
     out = tmp_path / 'out.csv'
-    done = subprocess.run([sys.executable, script, '--task', '1', '--starts', '1,25', '--jobs', '2',
-                           '--csv', str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120)
+    done = subprocess.run([sys.executable, os.path.join(package, 'scripts', 'task_batch'), '--task', '1',
+                           '--starts', '1,25', '--jobs', '2', '--csv', str(out)], env=env,
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120)
     assert done.returncode == 0, done.stderr.decode()
     assert done.stdout.decode().splitlines()[-1].startswith('totals: 2 runs, full coverage on 2')
     assert len(out.read_text().splitlines()) == 3
