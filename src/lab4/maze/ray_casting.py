@@ -80,17 +80,12 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
 
 def line_of_sight(x0, y0, x1, y1, edges):
     """True when the straight line from (x0, y0) to (x1, y1) crosses no wall side."""
-    length = np.hypot(x1 - x0, y1 - y0)
-    if length == 0.0:
-        return True
-    dist = cast_rays(x0, y0, [np.arctan2(y1 - y0, x1 - x0)], edges, np.empty((0, 3)))
-    return bool(dist[0] >= length)
+    return bool(segments_clear(np.array([[x0, y0]]), np.array([[x1, y1]]), edges)[0])
 
 
 def segments_clear(starts, ends, edges):
     """(n,) bool: the segment from each of `starts` (n, 2) to the matching `ends` (n, 2) crosses
-    no wall side; line_of_sight for many segments at once (from outside the walls both agree: a
-    segment that enters a rectangle crosses a side that faces its start)."""
+    no wall side before its end (a side through the end point does not block)."""
     starts, ends = np.asarray(starts, dtype=float), np.asarray(ends, dtype=float)
     if not len(edges) or not len(starts):
         return np.ones(len(starts), dtype=bool)
@@ -101,5 +96,5 @@ def segments_clear(starts, ends, edges):
     with np.errstate(divide='ignore', invalid='ignore'):
         t = (a[..., 0] * e[..., 1] - a[..., 1] * e[..., 0]) / denom    # along the segment
         u = (a[..., 0] * d[..., 1] - a[..., 1] * d[..., 0]) / denom    # along the side
-    crossed = (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
+    crossed = (t >= 0.0) & (t < 1.0) & (u >= 0.0) & (u <= 1.0)
     return ~crossed.any(axis=1)
