@@ -4,9 +4,12 @@ Every `step()` is one call of the simulator's lockstep service (`maze_sim/step`,
 sends the wheel velocities, the node advances the requested 32 ms steps and replies with all
 sensors, which the getters then return. Nothing waits on topics, so no step can be missed.
 `teleport_robot` calls `maze_sim/teleport`. The robot generation is the node's (`maze_sim/robot`).
+The replies' arrays are read straight into numpy (the lidar's ranges would otherwise become a tuple
+of floats and then an array again, every step).
 """
 import numpy as np
 import rospy
+from rospy.numpy_msg import numpy_msg
 
 from lab4.maze.drive import clamp_wheel_velocity
 from lab4.maze.robot_api import TIMESTEP_MS, FairisRobot, RecognizedObject
@@ -15,14 +18,25 @@ from lab4.maze.world import StartPose
 from lab4.srv import Step, Teleport
 
 
+def numpy_service(service):
+    """`service` (a generated srv class) with its reply's arrays read and written as numpy arrays:
+    the same bytes on the wire, without a Python float per element."""
+    return type('Numpy' + service.__name__, (object,), {
+        '_type': service._type, '_md5sum': service._md5sum, '_request_class': service._request_class,
+        '_response_class': numpy_msg(service._response_class)})
+
+
+NumpyStep, NumpyTeleport = numpy_service(Step), numpy_service(Teleport)
+
+
 class RosRobot(FairisRobot):
 
     def __init__(self, service='maze_sim/step', timeout=30.0):
         rospy.wait_for_service(service, timeout)
         node = service.rsplit('/', 1)[0]
         self.model = robot_model(rospy.get_param(node + '/robot', 'rosbot'))
-        self._call = rospy.ServiceProxy(service, Step, persistent=True)
-        self._teleport = rospy.ServiceProxy(node + '/teleport', Teleport)
+        self._call = rospy.ServiceProxy(service, NumpyStep, persistent=True)
+        self._teleport = rospy.ServiceProxy(node + '/teleport', NumpyTeleport)
         self._left_wheels = self.model.side_mask()
         self.wheels = np.zeros(len(self.model.wheel_names))
         self.state = self._call(steps=0).state      # the state now, without stepping
@@ -57,7 +71,7 @@ class RosRobot(FairisRobot):
         self.state = self._teleport(x, y, theta).state
 
     def get_lidar_range_image(self):
-        return np.array(self.state.lidar, dtype=float)
+        return self.state.lidar.copy()
 
     def get_compass_reading(self):
         return self.state.compass
@@ -66,15 +80,16 @@ class RosRobot(FairisRobot):
         return self.state.heading
 
     def get_encoder_readings(self):
-        return list(self.state.encoders)
+        return self.state.encoders.tolist()
 
     def get_distance_readings(self):
-        return list(self.state.distances)
+        return self.state.distances.tolist()
 
     def get_recognition_objects(self):
         return [RecognizedObject(position=(o.position.x, o.position.y, o.position.z),
-                                 size=(o.size.x, o.size.z), position_on_image=tuple(o.position_on_image),
-                                 size_on_image=tuple(o.size_on_image), colors=tuple(o.colors), id=o.id)
+                                 size=(o.size.x, o.size.z), position_on_image=tuple(o.position_on_image.tolist()),
+                                 size_on_image=tuple(o.size_on_image.tolist()), colors=tuple(o.colors.tolist()),
+                                 id=o.id)
                 for o in self.state.recognitions]
 
     def get_gps(self):
