@@ -35,15 +35,17 @@ from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorSt
 from lab4.nodes.geometry import yaw_quaternion
 from lab4.nodes.maze_markers import MazeMarkers
 from lab4.nodes.params import typed_param, user_world
-from lab4.srv import Step, StepResponse, Teleport, TeleportResponse
+from lab4.nodes.robot import NumpyStep, NumpyTeleport
 
 
 def recognition_msgs(objects):
-    # Webots' size is (width, height); the message holds diameter, diameter, height.
+    # Webots' size is (width, height); the message holds diameter, diameter, height. The arrays
+    # are numpy, as the step reply's numpy serialisation writes them (topics pack them too).
     return [RecognizedObject(position=Point(*o.position), size=Vector3(o.size[0], o.size[0], o.size[1]),
-                             position_on_image=list(o.position_on_image),
-                             size_on_image=list(o.size_on_image), colors=list(o.colors),
-                             model='landmark', id=o.id) for o in objects]
+                             position_on_image=np.array(o.position_on_image, dtype=np.int32),
+                             size_on_image=np.array(o.size_on_image, dtype=np.int32),
+                             colors=np.array(o.colors, dtype=np.float64), model='landmark', id=o.id)
+            for o in objects]
 
 
 class MazeSimNode(object):
@@ -98,8 +100,8 @@ class MazeSimNode(object):
         rospy.Subscriber('right_motors_velocity', Float64, self._on_right)
         rospy.Subscriber('cmd_vel', Twist, self._on_twist)
         rospy.Subscriber('cell_probabilities', CellProbabilities, self.markers.set_cell_probabilities)
-        self.service = rospy.Service('~step', Step, self._on_step)
-        self.teleport_service = rospy.Service('~teleport', Teleport, self._on_teleport)
+        self.service = rospy.Service('~step', NumpyStep, self._on_step)
+        self.teleport_service = rospy.Service('~teleport', NumpyTeleport, self._on_teleport)
         rospy.loginfo('maze simulator: %s in world %s (%s), start (%.2f, %.2f, %.0f deg) in cell %s, '
                       'seed %d, rate %s', model.label, self.world.name,
                       '%d x %d cells' % (self.world.rows, self.world.cols) if self.world.has_grid
@@ -148,14 +150,14 @@ class MazeSimNode(object):
             for _ in range(req.steps):
                 if not self._advance():
                     break
-            return StepResponse(self.reply_state())
+            return NumpyStep._response_class(self.reply_state())
 
     def _on_teleport(self, req):
         with self.lock:
             self.sim.teleport(req.x, req.y, req.theta)
             self._state = (None, None)      # same step, new pose
             self.publish_step()
-            return TeleportResponse(self.reply_state())
+            return NumpyTeleport._response_class(self.reply_state())
 
     def reply_state(self):
         # Publishing wrote the topic's seq into the shared message's header; the reply has its own.
@@ -201,14 +203,16 @@ class MazeSimNode(object):
         return Header(stamp=rospy.Time.from_sec(self.sim.time), frame_id=frame)
 
     def state_msg(self):
-        """The SensorState of the current step, built once per step for the topic and the step reply."""
+        """The SensorState of the current step, built once per step for the topic and the step reply
+        (its arrays numpy, written as they are by the reply's numpy serialisation)."""
         sim = self.sim
         key = (sim.steps, sim.ended)      # a step that fails only sets ended
         if self._state[0] != key:
             self._state = (key, SensorState(
-                header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar().tolist(),
-                compass=sim.compass(), heading=sim.heading(), encoders=list(sim.encoders),
-                distances=sim.distance_sensors(), gps=Point(*sim.gps()), pose=Pose2D(*sim.pose),
+                header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar(),
+                compass=sim.compass(), heading=sim.heading(), encoders=sim.encoders.copy(),
+                distances=np.array(sim.distance_sensors(), dtype=np.float64), gps=Point(*sim.gps()),
+                pose=Pose2D(*sim.pose),
                 recognitions=recognition_msgs(sim.recognitions()), collisions=sim.collisions, ended=sim.ended))
         return self._state[1]
 
