@@ -66,6 +66,13 @@ class Collider(object):
     def move(self, x0, y0, x1, y1):
         """Where the robot ends moving from (x0, y0) towards (x1, y1); updates the contact count."""
         dx, dy = x1 - x0, y1 - y0
+        # Far from everything no check is needed: the last gap computed, less the distance since,
+        # bounds the gap here, and no point of the move is farther than its length from here.
+        last_x, last_y, last_gap = self._last
+        if last_gap is not None and (last_gap - math.hypot(x0 - last_x, y0 - last_y)
+                                     - math.hypot(dx, dy) >= self.radius):
+            self.in_contact = False
+            return x0 + dx, y0 + dy, False       # as the checked path ends: x0 + 1.0 * dx
         start_gap = self.gap(x0, y0)
         if start_gap < self.radius:
             # Already overlapping (teleported there): only moves that back out are allowed.
