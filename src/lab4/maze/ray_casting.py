@@ -43,9 +43,10 @@ def landmark_circles(landmarks):
 
 def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
     """Distance from (x, y) along each world angle (rad, CCW from +x) to the first wall side or
-    circle it hits; inf where nothing is hit within max_range. Vectorised over rays x obstacles."""
+    circle it hits; inf where nothing is hit within max_range. Vectorised over obstacles x rays
+    (obstacles along the first axis: the minimum over them then runs along whole rows of rays)."""
     angles = np.asarray(angles, dtype=float)
-    dx, dy = np.cos(angles)[:, np.newaxis], np.sin(angles)[:, np.newaxis]
+    dx, dy = np.cos(angles)[np.newaxis, :], np.sin(angles)[np.newaxis, :]
     best = np.full(angles.shape, np.inf)
     if len(edges):
         ax, ay = edges[:, 0] - x, edges[:, 1] - y
@@ -58,14 +59,16 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
         # rectangle, side k of every rectangle in block k) every side is kept: its far side is hit.
         if not facing.all() and not (~facing).reshape(4, -1).all(axis=0).any():
             ax, ay, ex, ey, num_t = ax[facing], ay[facing], ex[facing], ey[facing], num_t[facing]
+        ax, ay, ex, ey, num_t = (v[:, np.newaxis] for v in (ax, ay, ex, ey, num_t))
         denom = dx * ey - dy * ex                        # cross(d, e)
         with np.errstate(divide='ignore', invalid='ignore'):
             t = num_t / denom                            # along the ray
             s = (ax * dy - ay * dx) / denom              # along the side
         t[~((t >= 0.0) & (s >= 0.0) & (s <= 1.0))] = np.inf
-        best = np.minimum(best, t.min(axis=1))
+        best = np.minimum(best, t.min(axis=0))
     if len(circles):
-        cx, cy, r = circles[:, 0] - x, circles[:, 1] - y, circles[:, 2]
+        cx, cy, r = (circles[:, k, np.newaxis] for k in range(3))
+        cx, cy = cx - x, cy - y
         along = dx * cx + dy * cy
         disc = along * along - (cx * cx + cy * cy - r * r)
         hit = disc >= 0.0
@@ -73,7 +76,7 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
             inside = cx * cx + cy * cy < r * r            # from inside a circle: its far side
             t = along + np.where(inside, 1.0, -1.0) * np.sqrt(np.where(hit, disc, 0.0))
             t[~hit | (t < 0.0)] = np.inf
-            best = np.minimum(best, t.min(axis=1))
+            best = np.minimum(best, t.min(axis=0))
     best[best > max_range] = np.inf
     return best
 
