@@ -5,7 +5,7 @@ maze_sim:
   max_time: 0.0           # s of simulated time after which the simulation ends (0 = never)
   frame_id: world         # fixed frame of markers, GPS and tf
   robot_frame: base_link  # frame of the lidar scan and the robot
-  display_rate: 10.0      # rviz marker updates per wall second
+  display_rate: 10.0      # rviz marker updates per wall second (in lockstep also /clock and tf)
 task1_controller:
   sigma: 1.0              # m, sigma of the landmark distance model N(s; mu, sigma) (the lab's 1)
   distance_source: camera # camera (depth to the axis + lens offset) or lidar (range + radius)

@@ -18,6 +18,15 @@ TRAIL_SPACING = 0.02      # m between GPS trail points
 OVERLAY_HEIGHT = 0.005
 
 
+def wall_box(wall):
+    """(centre x, centre y, yaw, length, width) of a wall's box as the simulator has it
+    (lab4.maze.ray_casting): its own width, reaching width/2 past each end; at least 2 cm wide on
+    screen."""
+    length = math.hypot(wall.x2 - wall.x1, wall.y2 - wall.y1) + wall.width
+    return (0.5 * (wall.x1 + wall.x2), 0.5 * (wall.y1 + wall.y2),
+            math.atan2(wall.y2 - wall.y1, wall.x2 - wall.x1), length, max(wall.width, 0.02))
+
+
 def probability_colour(q):
     """Blue (0) through green to yellow (1) for a probability relative to the maximum."""
     return ColorRGBA(min(1.0, 2 * q), min(1.0, 0.3 + q), max(0.0, 1.0 - 2 * q), 0.55)
@@ -44,11 +53,9 @@ class MazeMarkers(object):
     def publish_static(self):
         markers = []
         for i, w in enumerate(self.world.walls):
-            length = math.hypot(w.x2 - w.x1, w.y2 - w.y1) + w.width
-            pose = planar_pose((w.x1 + w.x2) / 2, (w.y1 + w.y2) / 2,
-                               math.atan2(w.y2 - w.y1, w.x2 - w.x1), WALL_HEIGHT / 2)
-            markers.append(self._marker('walls', i, Marker.CUBE, pose=pose,
-                                        scale=Vector3(length, max(w.width, 0.02), WALL_HEIGHT),
+            x, y, yaw, length, width = wall_box(w)
+            markers.append(self._marker('walls', i, Marker.CUBE, pose=planar_pose(x, y, yaw, WALL_HEIGHT / 2),
+                                        scale=Vector3(length, width, WALL_HEIGHT),
                                         color=ColorRGBA(0.55, 0.55, 0.6, 1.0)))
         for i, l in enumerate(self.world.landmarks):
             markers.append(self._marker('landmarks', i, Marker.CYLINDER,
