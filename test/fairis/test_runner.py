@@ -64,8 +64,9 @@ def test_bad_input_is_one_line(fairis, tmp_path):
             ([str(tmp_path / 'missing.py')], 'error: controller %s: no such file' % (tmp_path / 'missing.py')),
             ([ok, '--robot', 'nao'], "error: argument --robot: invalid choice: 'nao' (choose from 'auto', "
                                      "'hambot', 'rosbot')"),
-            ([ok, '--world', 'nowhere'], "error: unknown world 'nowhere' (package worlds: task1, task2; or give "
-                                         "a FAIRIS .xml path)"),
+            ([ok, '--world', 'nowhere'], "error: unknown world 'nowhere' (package worlds: no_walls, off_lattice, "
+                                         "open_world, task1, task1_walls, task2, task2_landmarks, thick_walls; or "
+                                         "give a FAIRIS .xml path)"),
             ([ok, '--start', 'cell'], "error: --start must be random, cell:N or index:N, not 'cell'"),
             ([ok, '--noise', 'lidar_sigma=x'], 'error: --noise lidar_sigma=x: expected a profile (default, noisy) '
                                                'or K=V,.. with numbers'),
