@@ -81,6 +81,36 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf):
     return best
 
 
+def cast_rays_from(xs, ys, angles, edges, circles, max_range=np.inf):
+    """cast_rays for rays of their own origins (xs[i], ys[i]) at angles[i], all in one pass: the
+    same distances (a ray from outside a rectangle meets a side facing it first, so the nearest
+    crossing of all sides is the facing one; from inside it leaves through the far side)."""
+    xs, ys, angles = (np.asarray(v, dtype=float) for v in (xs, ys, angles))
+    dx, dy = np.cos(angles)[np.newaxis, :], np.sin(angles)[np.newaxis, :]
+    best = np.full(angles.shape, np.inf)
+    if len(edges):
+        ax, ay = edges[:, 0, np.newaxis] - xs, edges[:, 1, np.newaxis] - ys
+        ex, ey = (edges[:, 2] - edges[:, 0])[:, np.newaxis], (edges[:, 3] - edges[:, 1])[:, np.newaxis]
+        denom = dx * ey - dy * ex
+        with np.errstate(divide='ignore', invalid='ignore'):
+            t = (ax * ey - ay * ex) / denom
+            s = (ax * dy - ay * dx) / denom
+        t[~((t >= 0.0) & (s >= 0.0) & (s <= 1.0))] = np.inf
+        best = np.minimum(best, t.min(axis=0))
+    if len(circles):
+        cx, cy, r = circles[:, 0, np.newaxis] - xs, circles[:, 1, np.newaxis] - ys, circles[:, 2, np.newaxis]
+        along = dx * cx + dy * cy
+        disc = along * along - (cx * cx + cy * cy - r * r)
+        hit = disc >= 0.0
+        if hit.any():
+            inside = cx * cx + cy * cy < r * r
+            t = along + np.where(inside, 1.0, -1.0) * np.sqrt(np.where(hit, disc, 0.0))
+            t[~hit | (t < 0.0)] = np.inf
+            best = np.minimum(best, t.min(axis=0))
+    best[best > max_range] = np.inf
+    return best
+
+
 def line_of_sight(x0, y0, x1, y1, edges):
     """True when the straight line from (x0, y0) to (x1, y1) crosses no wall side."""
     return bool(segments_clear(np.array([[x0, y0]]), np.array([[x1, y1]]), edges)[0])

@@ -18,7 +18,7 @@ import numpy as np
 from lab4.maze.camera import Camera
 from lab4.maze.collision import Collider
 from lab4.maze.drive import body_velocity, clamp_wheel_velocity, integrate_arc
-from lab4.maze.ray_casting import cast_rays, frame_edges
+from lab4.maze.ray_casting import cast_rays, cast_rays_from, frame_edges
 from lab4.maze.robot_api import TIMESTEP_MS
 from lab4.maze.robots import ROSBOT
 from lab4.maze.world import StartPose
@@ -188,11 +188,14 @@ class MazeSimulation(object):
         return self._once('distance', self._distance_sensors)
 
     def _distance_sensors(self):
+        sensors = self.model.range_sensors
+        if not sensors:
+            return []
         cos_t, sin_t = math.cos(self.theta), math.sin(self.theta)
-        return [min(self.model.range_sensor_max,
-                    float(cast_rays(self.x + s.x * cos_t - s.y * sin_t, self.y + s.x * sin_t + s.y * cos_t,
-                                    [self.theta + s.angle], self.edges, self.collider.circles)[0]))
-                for s in self.model.range_sensors]
+        ranges = cast_rays_from([self.x + s.x * cos_t - s.y * sin_t for s in sensors],
+                                [self.y + s.x * sin_t + s.y * cos_t for s in sensors],
+                                [self.theta + s.angle for s in sensors], self.edges, self.collider.circles)
+        return [min(self.model.range_sensor_max, float(r)) for r in ranges]
 
     def recognitions(self):
         """[RecognizedObject] the camera recognises now, computed once per step."""
