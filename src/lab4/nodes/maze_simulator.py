@@ -84,7 +84,7 @@ class MazeSimNode(object):
         self.collisions_logged = 0
         self._anchor = None
         self._last_display = -np.inf
-        self._state = (None, None)      # ((step, ended), SensorState of that step)
+        self._state = (None, None)      # ((step, ended, omit), SensorState of that step)
 
         self.pub_scan = rospy.Publisher('scan', LaserScan, queue_size=10)
         self.pub_encoders = rospy.Publisher('wheel_encoders', JointState, queue_size=10)
@@ -150,7 +150,7 @@ class MazeSimNode(object):
             for _ in range(req.steps):
                 if not self._advance():
                     break
-            return NumpyStep._response_class(self.reply_state())
+            return NumpyStep._response_class(self.reply_state(req.omit))
 
     def _on_teleport(self, req):
         with self.lock:
@@ -159,9 +159,9 @@ class MazeSimNode(object):
             self.publish_step()
             return NumpyTeleport._response_class(self.reply_state())
 
-    def reply_state(self):
+    def reply_state(self, omit=0):
         # Publishing wrote the topic's seq into the shared message's header; the reply has its own.
-        state = copy.copy(self.state_msg())
+        state = copy.copy(self.state_msg(omit))
         state.header = self.header(self.robot_frame)
         return state
 
@@ -202,18 +202,21 @@ class MazeSimNode(object):
     def header(self, frame):
         return Header(stamp=rospy.Time.from_sec(self.sim.time), frame_id=frame)
 
-    def state_msg(self):
-        """The SensorState of the current step, built once per step for the topic and the step reply
-        (its arrays numpy, written as they are by the reply's numpy serialisation)."""
+    def state_msg(self, omit=0):
+        """The SensorState of the current step, built once per step (and `omit`, Step.omit's bits of
+        sensors left empty) for the topic and the step reply; its arrays numpy, written as they are
+        by the reply's numpy serialisation."""
         sim = self.sim
-        key = (sim.steps, sim.ended)      # a step that fails only sets ended
+        key = (sim.steps, sim.ended, omit)      # a step that fails only sets ended
         if self._state[0] != key:
             self._state = (key, SensorState(
-                header=self.header(self.robot_frame), step=sim.steps, lidar=sim.lidar(),
+                header=self.header(self.robot_frame), step=sim.steps,
+                lidar=np.empty(0) if omit & 1 else sim.lidar(),
                 compass=sim.compass(), heading=sim.heading(), encoders=sim.encoders.copy(),
-                distances=np.array(sim.distance_sensors(), dtype=np.float64), gps=Point(*sim.gps()),
-                pose=Pose2D(*sim.pose),
-                recognitions=recognition_msgs(sim.recognitions()), collisions=sim.collisions, ended=sim.ended))
+                distances=np.empty(0) if omit & 2 else np.array(sim.distance_sensors(), dtype=np.float64),
+                gps=Point(*sim.gps()), pose=Pose2D(*sim.pose),
+                recognitions=[] if omit & 4 else recognition_msgs(sim.recognitions()),
+                collisions=sim.collisions, ended=sim.ended))
         return self._state[1]
 
     def publish_step(self):

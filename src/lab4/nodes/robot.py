@@ -28,6 +28,9 @@ def numpy_service(service):
 
 NumpyStep, NumpyTeleport = numpy_service(Step), numpy_service(Teleport)
 
+# Step.omit bits: the sensors a reply may leave empty.
+OMIT_BITS = {'lidar': 1, 'distances': 2, 'recognitions': 4}
+
 
 class RosRobot(FairisRobot):
 
@@ -39,7 +42,24 @@ class RosRobot(FairisRobot):
         self._teleport = rospy.ServiceProxy(node + '/teleport', NumpyTeleport)
         self._left_wheels = self.model.side_mask()
         self.wheels = np.zeros(len(self.model.wheel_names))
-        self.state = self._call(steps=0).state      # the state now, without stepping
+        # Sensors the controller has read so far: the others (an infrared sensor nobody reads, a
+        # camera a lidar controller never asks) are left out of the step replies until first read.
+        self._used = set()
+        self.state = self._call(steps=0).state      # the state now, without stepping, every sensor
+        self._complete = True
+
+    def _omit(self):
+        return sum(bit for sensor, bit in OMIT_BITS.items() if sensor not in self._used)
+
+    def _sensor(self, sensor):
+        """The current state, holding `sensor`: a first read of a sensor the last reply left out
+        fetches this step's state again with every sensor (the same values: they are the step's)."""
+        if sensor not in self._used:
+            self._used.add(sensor)
+            if not self._complete:
+                self.state = self._call(steps=0).state
+                self._complete = True
+        return self.state
 
     def _clamped(self, name, velocity):
         value, hit = clamp_wheel_velocity(velocity, self.max_motor_velocity)
@@ -61,17 +81,20 @@ class RosRobot(FairisRobot):
         """Advance `timestep` ms (whole 32 ms steps, at least one); -1 once the simulation ended
         or the simulator has gone away."""
         try:
-            self.state = self._call(wheels=self.wheels.tolist(),
+            omit = self._omit()
+            self.state = self._call(wheels=self.wheels.tolist(), omit=omit,
                                     steps=max(1, int(round(timestep / float(TIMESTEP_MS))))).state
+            self._complete = omit == 0
         except (rospy.ServiceException, rospy.ROSInterruptException):
             return -1
         return -1 if self.state.ended else 0
 
     def teleport_robot(self, x=0.0, y=0.0, z=0.0, theta=np.pi / 3):
         self.state = self._teleport(x, y, theta).state
+        self._complete = True
 
     def get_lidar_range_image(self):
-        return self.state.lidar.copy()
+        return self._sensor('lidar').lidar.copy()
 
     def get_compass_reading(self):
         return self.state.compass
@@ -83,14 +106,14 @@ class RosRobot(FairisRobot):
         return self.state.encoders.tolist()
 
     def get_distance_readings(self):
-        return self.state.distances.tolist()
+        return self._sensor('distances').distances.tolist()
 
     def get_recognition_objects(self):
         return [RecognizedObject(position=(o.position.x, o.position.y, o.position.z),
                                  size=(o.size.x, o.size.z), position_on_image=tuple(o.position_on_image.tolist()),
                                  size_on_image=tuple(o.size_on_image.tolist()), colors=tuple(o.colors.tolist()),
                                  id=o.id)
-                for o in self.state.recognitions]
+                for o in self._sensor('recognitions').recognitions]
 
     def get_gps(self):
         return (self.state.gps.x, self.state.gps.y, self.state.gps.z)
