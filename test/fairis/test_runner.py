@@ -117,3 +117,26 @@ def test_noise_arguments():
     assert parse_noise('lidar_sigma=0.05, compass_sigma=1') == {'lidar_sigma': 0.05, 'compass_sigma': 1.0}
     with pytest.raises(ValueError, match='unknown noise parameter'):
         parse_noise('sigma=1')
+
+
+def test_a_reader_that_goes_away_does_not_break_the_run(tmp_path):
+    """`rosrun lab4 fairis C.py | head -1`: the run goes on to its end (and would stop a --ros
+    launch), the rest of its output dropped, instead of dying of BrokenPipeError."""
+    import subprocess
+    import sys
+    from lab4.common.paths import PKG_DIR
+    text = ('from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\n'
+            'robot.load_environment("../../worlds/Fall24/maze7.xml")\nrobot.move_to_start()\n'
+            'while robot.step(robot.timestep) != -1:\n    print("t", robot.getTime(), flush=True)\n')
+    log = tmp_path / 'run.csv'
+    run = subprocess.Popen(
+        [sys.executable, '-c', 'import sys; from lab4.fairis.runner import main; sys.exit(main(sys.argv[1:]))',
+         controller(tmp_path, text), '--max-time', '3', '--log', str(log)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=str(tmp_path),
+        env=dict(os.environ, PYTHONPATH=os.path.join(PKG_DIR, 'src') + os.pathsep + os.environ.get('PYTHONPATH', '')))
+    run.stdout.readline()
+    run.stdout.close()
+    err = run.stderr.read().decode()
+    assert run.wait(timeout=60) == 0 and 'Traceback' not in err, err
+    with open(log) as f:
+        assert float(list(csv.DictReader(f))[-1]['time_s']) >= 3.0     # ran to --max-time

@@ -106,6 +106,36 @@ def say(text):
     print(text, flush=True)
 
 
+class ReaderTolerantStdout(object):
+    """sys.stdout for a run whose reader may go away (`rosrun lab4 fairis C.py | head`): the run
+    still finishes and stops what it started (the --ros launch), its output from then on dropped,
+    instead of the controller dying of BrokenPipeError mid-run."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def write(self, text):
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._drop()
+            return len(text)
+
+    def flush(self):
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._drop()
+
+    def _drop(self):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, self._stream.fileno())
+        os.close(devnull)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
 def build_parser():
     parser = Parser(prog='fairis', description=__doc__.split('\n')[0].split(': ', 1)[1])
     parser.add_argument('controller', help='the FAIRIS controller script (.py)')
@@ -170,6 +200,7 @@ def main(argv=None, ros_backend=None):
     say('fairis: %s on the %s (%s), %s' % (os.path.basename(controller), model.label, reason,
                                            'over the simulator node (--ros)' if args.ros else 'in-process'))
     backend = ros_backend(args) if args.ros else in_process
+    stdout, sys.stdout = sys.stdout, ReaderTolerantStdout(sys.stdout)
     try:
         with Session(options, model, backend, say, log_path) as session:
             with StandIns(os.path.dirname(controller), my_robot), as_webots_runs(controller), \
@@ -185,4 +216,6 @@ def main(argv=None, ros_backend=None):
     except RunAborted as err:
         print('error: %s' % err, file=sys.stderr)
         return 2
+    finally:
+        sys.stdout = stdout
     return status

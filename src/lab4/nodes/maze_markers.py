@@ -10,7 +10,6 @@ from geometry_msgs.msg import Point, Vector3
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from lab4.maze.collision import ROBOT_RADIUS
 from lab4.nodes.geometry import planar_pose
 
 WALL_HEIGHT = 0.5
@@ -34,9 +33,10 @@ def probability_colour(q):
 
 class MazeMarkers(object):
 
-    def __init__(self, world, frame):
+    def __init__(self, world, frame, robot_radius):
         self.world = world
         self.frame = frame
+        self.robot_radius = robot_radius
         self.trail = []
         self.cells = None
         self.pub_world = rospy.Publisher('maze_world', MarkerArray, queue_size=1, latch=True)
@@ -83,7 +83,7 @@ class MazeMarkers(object):
             return
         body = self._marker('robot', 0, Marker.CYLINDER, stamp,
                             pose=planar_pose(pose.x, pose.y, 0.0, 0.05),
-                            scale=Vector3(2 * ROBOT_RADIUS, 2 * ROBOT_RADIUS, 0.1),
+                            scale=Vector3(2 * self.robot_radius, 2 * self.robot_radius, 0.1),
                             color=ColorRGBA(0.2, 0.2, 0.25, 0.9))
         heading = self._marker('robot', 1, Marker.ARROW, stamp,
                                pose=planar_pose(pose.x, pose.y, pose.theta, 0.12),

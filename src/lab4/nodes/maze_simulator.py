@@ -95,7 +95,7 @@ class MazeSimNode(object):
         self.pub_state = rospy.Publisher('sensor_state', SensorState, queue_size=10)
         self.pub_clock = rospy.Publisher('/clock', Clock, queue_size=10)
         self.tf = tf2_ros.TransformBroadcaster()
-        self.markers = MazeMarkers(self.world, self.frame)
+        self.markers = MazeMarkers(self.world, self.frame, self.sim.model.footprint_radius)
         rospy.Subscriber('left_motors_velocity', Float64, self._on_left)
         rospy.Subscriber('right_motors_velocity', Float64, self._on_right)
         rospy.Subscriber('cmd_vel', Twist, self._on_twist)
