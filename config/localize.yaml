@@ -4,8 +4,8 @@
 
 # Grid: x_min..x_max by y_min..y_max metres in `cell` squares, `heading_bins` heading bins
 # (printed bin k, 1-based, centred at (k - 1) * 360 / heading_bins degrees; inside the filter
-# each state also keeps its heading within its bin). localize.launch's cell:= and
-# heading_bins:= set these two.
+# each state also keeps the mean and covariance of its pose within its cell and bin).
+# localize.launch's cell:= and heading_bins:= set these two.
 x_min: 0.0
 x_max: 10.0
 y_min: 0.0
@@ -17,7 +17,7 @@ heading_bins: 36
 start_x: 1.65
 start_y: 0.15
 start_theta_deg: 90.0
-# Spread of the known-start prior (a Gaussian over the cells; 0 = one cell).
+# Spread of the known-start prior (a Gaussian; 0 = the start pose exactly).
 initial_sigma_xy: 0.05
 initial_sigma_theta_deg: 5.0
 
@@ -39,8 +39,9 @@ drift_noise_deg: 1.0
 # Measurement: Gaussian range and bearing noise of a tag detection, and the outlier probability
 # floor of each factor (0 = pure Gaussian; the collapse guard then may have to skip outliers).
 # range_noise and bearing_noise_deg are calibrated on lab4.bag (`rosrun lab4 calibrate --fit
-# range_noise,bearing_noise_deg`); the seed's starting values were 0.05 m and 5 deg.
-range_noise: 0.05946
+# range_noise,bearing_noise_deg`, from the seed's starting values 0.05 m and 5 deg: the range
+# noise stays 0.05 m, the bearing noise is 0.81 deg).
+range_noise: 0.05
 bearing_noise_deg: 0.8105
 outlier_probability: 0.001
 # Mass spread evenly over the grid after each measurement (recovery from a wrong lock).
@@ -49,17 +50,16 @@ belief_floor: 1.0e-6
 # The filter's grid reaches `margin` metres beyond the area above on every side, so belief that
 # drifts past the edge is not piled up in the edge cells (printed cells stay inside the area).
 margin: 1.0
-# Sparse belief: each step works on the box of states holding at least active_threshold times
-# the most likely state's probability, plus active_margin metres; 0 = the dense filter (every
-# state, every step: same result, far slower).
+# Sparse belief: each step works on the states holding at least active_threshold times the
+# most likely state's probability; 0 = the dense filter (every state, every step: same result,
+# far slower).
 active_threshold: 1.0e-6
-active_margin: 0.2
 
-# Reported pose: mean (probability-weighted mean of the states within estimate_window metres,
-# at least one cell, and one heading bin of the most likely one) or cell (the most likely
-# state: its cell's centre and its own heading).
+# Reported pose: mean (probability-weighted mean pose of the states within estimate_window
+# metres, at least one cell, and one heading bin of the most likely one; the printed cell is
+# the one holding it) or cell (the most likely state: its cell's centre and its bin's heading).
 estimate: mean
-estimate_window: 0.2
+estimate_window: 1.0
 
 # Bag topics.
 odom_topic: /odom

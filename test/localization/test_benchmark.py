@@ -22,8 +22,19 @@ def test_benchmark_on_the_synthetic_bag(capsys):
         for phrase in ('motion', 'measurement', 'filter', 'steps/s', 'peak memory',
                        'predictive (prior) median', 'posterior median', 'odometry alone median'):
             assert phrase in block
-    assert blocks[0].count('active box') == blocks[1].count('active box') == 1
-    assert 'active box' not in blocks[2]
+    assert blocks[0].count('states held') == blocks[1].count('states held') == 1
+    assert 'states held' not in blocks[2]
+
+
+def test_benchmark_seeds_add_the_particle_filters_medians(capsys):
+    data = os.path.join(PKG_DIR, 'data')
+    assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                 '--tags', os.path.join(data, 'synthetic_tags.csv'), '--cell', '0.2',
+                 '--heading-bins', '18', '--initial-pose', 'known', '--particles', '100',
+                 '--seeds', '3']) == 0
+    lines = capsys.readouterr().out.splitlines()
+    over = [line for line in lines if 'over the seeds 0..2 (medians)' in line]
+    assert len(over) == 1 and 'predictive median' in over[0] and 'posterior median' in over[0]
 
 
 def test_benchmark_one_mode_no_particles(capsys):

@@ -38,9 +38,10 @@ def test_calibration_recovers_the_detection_noise(known_noise_bag, capsys):
     printed = capsys.readouterr().out
     fitted = yaml.safe_load(open(out))
     assert set(fitted) == {'range_noise', 'bearing_noise_deg'}
-    # From config/localize.yaml's values (lab4.bag's: 6 cm, 0.8 deg) to the bag's own: within
-    # 15 %. The 10 cm cells add their own spread to the range (a uniform cell: 2.9 cm sd).
-    assert fitted['range_noise'] == pytest.approx(math.hypot(0.08, 0.029), rel=0.15)
+    # From config/localize.yaml's values (lab4.bag's: 5 cm, 0.8 deg) to the bag's own: within
+    # 15 % (fitted: 7.7 cm, 2.97 deg). Each state carries its own mean, so the 10 cm cells add
+    # no spread of their own to the range.
+    assert fitted['range_noise'] == pytest.approx(0.08, rel=0.15)
     assert fitted['bearing_noise_deg'] == pytest.approx(3.0, rel=0.15)
     for phrase in ('# start: range_noise', 'fitted: range_noise', 'before: log-likelihood',
                    'predictive tag residual median', 'change: range_noise x', 'wrote ' + out):

@@ -1,9 +1,15 @@
 import os
 
+import numpy as np
 import pytest
 
 from lab4.localization import evaluate
+from lab4.localization.bag_reader import read_bag
 from lab4.localization.evaluate import SCENARIOS, main
+from lab4.localization.settings import load_params, make_grid
+from lab4.localization.synthetic_bag import DEFAULT_TAGS
+from lab4.localization.tag_map import load_tags
+from lab4.localization.trajectory_score import TRUTH_COLUMNS, read_columns, score
 
 QUICK = ['--scenarios', 'edge', '--cell', '0.2', '--heading-bins', '18', '--particles', '100']
 
@@ -22,6 +28,24 @@ def test_one_scenario_prints_its_rows_and_the_worst(capsys, tmp_path):
     assert [line.split(':')[1].split()[0] for line in out[7:]] == ['grid', 'particle', 'odometry']
     # --keep keeps the bag and its truth.
     assert sorted(os.listdir(str(tmp_path))) == ['edge.bag', 'edge.csv']
+
+
+def test_seeds_add_the_median_over_the_particle_filters_seeds(capsys, tmp_path):
+    assert main(QUICK + ['--seeds', '3', '--keep', str(tmp_path)]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()
+            if line.startswith('edge ')]
+    assert [r[1] for r in rows] == ['grid', 'particle', 'particles', 'odometry']
+    # The `particles` row is the median over the seeds 0, 1, 2; `particle` is seed 0.
+    params = dict(load_params(), cell=0.2, heading_bins=18)
+    grid = make_grid(params)
+    events = read_bag(str(tmp_path / 'edge.bag')).events
+    truth = read_columns(str(tmp_path / 'edge.csv'), TRUTH_COLUMNS)
+    medians = [score(evaluate.series(evaluate.run_filter('particle', grid,
+                                                         load_tags(DEFAULT_TAGS), params,
+                                                         events, 100, seed)[0]),
+                     truth, grid).median for seed in range(3)]
+    assert float(rows[1][5]) == pytest.approx(medians[0], abs=5e-4)
+    assert float(rows[2][5]) == pytest.approx(float(np.median(medians)), abs=5e-4)
 
 
 def test_bags_go_to_a_temporary_folder_that_is_removed(capsys):

@@ -121,18 +121,17 @@ def test_collapse_guard_skips_impossible_measurement(grid):
 
 
 def test_collapse_guard_catches_a_posterior_sum_too_small_to_normalise(grid):
-    # Pure Gaussians, no floor: two detections 0.38 m and 30 degrees off leave the one-cell prior
-    # a posterior sum below float32's smallest normal number. Dividing by it would overflow to
-    # inf and turn the belief into NaN for the rest of the run; the guard must skip it instead.
+    # Pure Gaussians, no floor: a detection 1.9 m too far for the one-state prior leaves a
+    # posterior sum of exp(-722), below the smallest normal float. Dividing by it would overflow
+    # to inf and turn the belief into NaN for the rest of the run; the guard must skip it instead.
     warnings = []
     f = GridFilter(grid, TAGS, outlier_probability=0.0, belief_floor=0.0, initial_sigma_xy=0.0,
-                   initial_sigma_theta=0.0, warn=warnings.append)
+                   initial_sigma_theta=0.0, range_noise=0.05, warn=warnings.append)
     before = f.belief.copy()
-    detections = []
-    for tag_id, x, y, z in seen_from(START, [1, 2]):
-        r, b = math.hypot(x, y) + 0.38, math.atan2(y, x) + math.radians(30.5)
-        detections.append((tag_id, r * math.cos(b), r * math.sin(b), z))
-    assert f.measurement(1.0, detections) is None
+    tag_id, x, y, z = seen_from(START, [1])[0]
+    r, b = math.hypot(x, y) + 1.9, math.atan2(y, x)
+    f.measurement(0.5, ((tag_id, r * math.cos(b), r * math.sin(b), z),))
+    assert 0.0 < math.exp(-0.5 * (1.9 / 0.05) ** 2) < np.finfo(np.float64).tiny
     assert f.counts['collapsed'] == 1 and warnings and 'skipped' in warnings[0]
     assert np.array_equal(f.belief, before)
 
@@ -303,18 +302,20 @@ def _series(localizer, events):
 
 
 def test_sparse_steps_equal_the_dense_filter_on_the_synthetic_bag():
-    # The box (active_threshold 1e-6) against every state of the grid (0): the same printed
-    # cells at every step, poses within 1 mm and 0.05 degrees, probabilities within 1e-4.
-    # Whole bag at 20 cm / 20 degrees, and its first 40 s at the default resolution.
+    # The listed states (active_threshold 1e-6; the floor scored only when it could matter)
+    # against every state of the grid scored by every measurement (0): the same printed cells
+    # at every step, poses within 1 mm and 0.05 degrees, probabilities within 1e-4. Known start
+    # and global mode over the shipped bag's first 40 s at 25 cm / 30 degrees (the dense filter
+    # lists all 23,040 states; at 10 cm it would take minutes).
     tags = load_tags(os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv'))
     events = read_bag(os.path.join(PKG_DIR, 'data', 'synthetic.bag')).events
-    params = load_defaults()
     first = events[0].stamp
-    for cell, bins, until in ((0.2, 18, math.inf), (0.1, 36, 40.0)):
-        chosen = [e for e in events if e.stamp - first < until]
-        p = dict(params, cell=cell, heading_bins=bins)
-        sparse = GridFilter(make_grid(p), tags, **filter_arguments(p))
-        dense = GridFilter(make_grid(p), tags, **dict(filter_arguments(p), active_threshold=0.0))
+    chosen = [e for e in events if e.stamp - first < 40.0]
+    p = dict(load_defaults(), cell=0.25, heading_bins=12)
+    for mode in ('known', 'unknown'):
+        arguments = dict(filter_arguments(p), initial_pose=mode)
+        sparse = GridFilter(make_grid(p), tags, **arguments)
+        dense = GridFilter(make_grid(p), tags, **dict(arguments, active_threshold=0.0))
         a, b = _series(sparse, chosen), _series(dense, chosen)
         assert len(a) == len(b) > 100
         assert [s[0] for s in a] == [s[0] for s in b]
@@ -322,14 +323,56 @@ def test_sparse_steps_equal_the_dense_filter_on_the_synthetic_bag():
             assert math.hypot(pa[0] - pb[0], pa[1] - pb[1]) < 1e-3
             assert abs(math.remainder(pa[2] - pb[2], 2 * math.pi)) < math.radians(0.05)
             assert abs(qa - qb) < 1e-4
-        assert dense.state.full and sparse.largest_box < 0.1 * sparse.states.size
+        assert dense.state.size == dense.states.size
+        assert sparse.largest_belief < 0.1 * sparse.states.size
+
+
+def test_a_lost_filter_finds_the_robot_again_through_the_floor(grid):
+    # Known start, then detections from a pose 3 m away (a kidnapped robot): the listed states
+    # explain them badly, so the floor's states are scored too, and the belief moves there.
+    f = GridFilter(grid, TAGS)
+    truth = (4.55, 3.35, math.radians(-60))
+    for n in range(4):
+        step = f.measurement(float(n), seen_from(truth, [1, 2, 3]))
+    assert f.counts['dense_updates'] >= 1
+    assert math.hypot(step.pose[0] - truth[0], step.pose[1] - truth[1]) < 0.05
+    assert abs(math.remainder(step.pose[2] - truth[2], 2 * math.pi)) < math.radians(3)
+    assert f.state.size < 100
+
+
+def test_one_update_equals_a_large_particle_filter(grid):
+    # The grid's posterior after a motion and a measurement of a wide prior (10 cm, 8 degrees:
+    # one state, narrower than SPLIT) by one tag (an arc of poses, which that state's Gaussian
+    # cannot follow exactly) against 200,000 particles with the same models: means within 5 mm
+    # and 0.4 degree, spreads within 10 % (measured: 3.4 mm, 0.30 degree, 7.7 %).
+    from lab4.localization.particle_filter import ParticleFilter
+    arguments = dict(start=(2.05, 2.95, math.radians(40)), initial_sigma_xy=0.1,
+                     initial_sigma_theta=math.radians(8), range_noise=0.05,
+                     bearing_noise=math.radians(1.5))
+    g = GridFilter(grid, TAGS, **arguments)
+    pf = ParticleFilter(grid, TAGS, particles=200000, seed=3, **arguments)
+    truth = (2.35, 2.97, math.radians(45))
+    for f in (g, pf):
+        f.odometry(1.0, 0.3, 0.0, 0.0)
+        f.measurement(2.0, seen_from(truth, [1]))
+    x, y, theta = g.state.poses()
+    w = g.state.weights / g.state.weights.sum()
+    grid_mean = np.array([w @ x, w @ y, w @ theta])
+    particles = np.stack([pf.x, pf.y, pf.theta])
+    pf_mean = particles @ pf.weights
+    assert abs(grid_mean[0] - pf_mean[0]) < 0.005 and abs(grid_mean[1] - pf_mean[1]) < 0.005
+    assert abs(math.remainder(grid_mean[2] - pf_mean[2], 2 * math.pi)) < math.radians(0.4)
+    own = g.state.fields[4:][np.array([0, 3])]
+    grid_sd = np.sqrt(((np.stack([x, y]) - grid_mean[:2, None]) ** 2 + own) @ w)
+    pf_sd = np.sqrt(((particles[:2] - pf_mean[:2, None]) ** 2) @ pf.weights)
+    assert grid_sd == pytest.approx(pf_sd, rel=0.1)
 
 
 def test_global_mode_starts_on_the_whole_area_then_shrinks_to_the_support(grid):
     f = GridFilter(grid, TAGS, initial_pose='unknown')
-    assert f.state.excess.size == grid.size
+    assert f.state.size == 0 and f.state.floor_count == grid.size
     truth = (4.05, 3.05, math.radians(30))
     for n in range(3):
         f.measurement(float(n), seen_from(truth, [1, 2, 3]))
-    assert f.state.excess.size < 0.01 * grid.size
+    assert f.state.size < 0.01 * grid.size
     assert math.hypot(f.estimate()[1][0] - truth[0], f.estimate()[1][1] - truth[1]) < 0.05

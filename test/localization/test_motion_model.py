@@ -3,9 +3,9 @@ import math
 import numpy as np
 import pytest
 
-from lab4.localization.belief import Belief
+from lab4.localization.belief import COVARIANCE, FULL, MT, Belief
 from lab4.localization.grid import Grid
-from lab4.localization.motion_model import MotionModel, passes_needed, tap_weights
+from lab4.localization.motion_model import MotionModel
 
 
 @pytest.fixture
@@ -13,169 +13,145 @@ def grid():
     return Grid()
 
 
-def point_mass(grid, i, j, k, mu=0.0, var=0.0):
-    """A belief holding everything in state (i, j, k), heading offset mu, variance var, in a box
-    of every heading bin."""
-    excess = np.zeros((1, 1, grid.nk), dtype=np.float32)
-    excess[0, 0, k] = 1.0
-    belief = Belief(grid, excess, (i, j), 0, var)
-    belief.mu[0, 0, k] = mu
-    return belief
+def point(grid, x, y, theta, sigma_theta=0.0):
+    """A belief of one state at world pose (x, y, theta), no position spread."""
+    return Belief.gaussian(grid, (x, y, theta), 0.0, sigma_theta)
 
 
-def peak(belief):
-    return belief.argmax()[0]
+def moments(belief):
+    """(total, mean (3,), covariance (3, 3)) of the whole belief, world coordinates."""
+    x, y, theta = belief.poses()
+    w = belief.weights
+    total = float(w.sum())
+    # Headings taken within half a turn of their circular mean.
+    centre = math.atan2(float(np.dot(w, np.sin(theta))), float(np.dot(w, np.cos(theta))))
+    theta = centre + np.remainder(theta - centre + math.pi, 2.0 * math.pi) - math.pi
+    points = np.stack([x, y, theta])
+    mean = points @ w / total
+    spread = points - mean[:, None]
+    own = (belief.fields[COVARIANCE][FULL] * w).sum(axis=2)
+    cov = ((spread * w) @ spread.T + own) / total
+    return total, mean, cov
 
 
-def mean_cell(belief, axis):
-    dense = belief.dense()
-    other = tuple(a for a in range(3) if a != axis)
-    w = dense.sum(axis=other, dtype=np.float64)
-    return float(np.dot(w, np.arange(len(w))) / w.sum())
-
-
-def test_tap_weights_moments():
-    for shift in (-0.7, -0.2, 0.0, 0.3, 0.5):
-        for variance in (0.0, 0.1, 0.3):
-            wm, w0, wp = tap_weights(shift, variance)
-            assert wm + w0 + wp == pytest.approx(1.0)
-            assert min(wm, w0, wp) >= -1e-12
-            assert wp - wm == pytest.approx(shift)
-            # Never narrower than linear interpolation.
-            assert wp + wm - shift ** 2 >= abs(shift) * (1 - abs(shift)) - 1e-12
-
-
-def test_passes_needed():
-    assert passes_needed(0.5, 0.2) == 1
-    assert passes_needed(1.0, 0.2) == 2
-    assert passes_needed(3.2, 0.0) == 4
-    assert passes_needed(0.0, 0.9) == 2   # one pass would put more weight beside than on centre
-    for shift, variance in ((0.0, 0.9), (0.3, 2.0), (0.9, 0.1)):
-        n = passes_needed(shift, variance)
-        wm, w0, wp = tap_weights(shift / n, variance / n)
-        assert w0 >= min(wm, wp) - 1e-12
-
-
-@pytest.mark.parametrize('k, dx, dy, want', [
-    (9, 0.3, 0.0, (16, 4, 9)),    # facing +y: 0.3 m forward is 3 cells up
-    (0, 0.3, 0.0, (19, 1, 0)),    # facing +x: 3 cells right
-    (18, 0.2, 0.0, (14, 1, 18)),  # facing -x: 2 cells left
-    (9, 0.0, 0.2, (14, 1, 9)),    # facing +y, 0.2 m to the robot's left is -x
-    (0, 0.0, 0.2, (16, 3, 0)),    # facing +x, 0.2 m to the left is +y
-    (27, 0.0, 0.2, (18, 1, 27)),  # facing -y, 0.2 m to the left is +x
-])
-def test_pure_translation_moves_point_mass(grid, k, dx, dy, want):
-    model = MotionModel(grid, 0.0)
-    belief = point_mass(grid, 16, 1, k)
+def drive(model, belief, dx, dy, dtheta=0.0):
     model.translate(belief, dx, dy)
-    assert peak(belief) == want
-    assert belief.argmax()[1] == pytest.approx(1.0, abs=1e-5)
+    model.rotate(belief, dtheta, math.hypot(dx, dy))
+    belief.bucket()
+
+
+@pytest.mark.parametrize('heading, dx, dy, want', [
+    (90, 0.3, 0.0, (1.65, 0.45)),    # facing +y: 0.3 m forward is up
+    (0, 0.3, 0.0, (1.95, 0.15)),     # facing +x
+    (180, 0.2, 0.0, (1.45, 0.15)),   # facing -x
+    (90, 0.0, 0.2, (1.45, 0.15)),    # facing +y, 0.2 m to the robot's left is -x
+    (0, 0.0, 0.2, (1.65, 0.35)),     # facing +x, 0.2 m to the left is +y
+    (-90, 0.0, 0.2, (1.85, 0.15)),   # facing -y, 0.2 m to the left is +x
+])
+def test_pure_translation_moves_the_mean_exactly(grid, heading, dx, dy, want):
+    model = MotionModel(0.0, drift_noise=0.0)
+    b = point(grid, 1.65, 0.15, math.radians(heading))
+    drive(model, b, dx, dy)
+    total, mean, cov = moments(b)
+    assert mean[:2] == pytest.approx(want, abs=1e-12)
+    assert total == pytest.approx(1.0) and b.size == 1
+    assert np.abs(cov).max() < 1e-20
+    # The state is filed under the cell holding its mean.
+    assert tuple(b.index[:2, 0]) == tuple(int(v) for v in grid.index(*want, 0.0)[:2])
 
 
 def test_each_state_moves_along_its_own_heading(grid):
-    # Bin 9 is centred on 90 degrees; the state's heading is 90 + 30 degrees: 1 m forward is
-    # (cos 120, sin 120) m, not straight up.
-    model = MotionModel(grid, 0.0)
-    belief = point_mass(grid, 50, 20, 9, mu=math.radians(30.0))
-    model.translate(belief, 1.0, 0.0)
-    assert mean_cell(belief, 0) == pytest.approx(50 + 10 * math.cos(math.radians(120)), abs=1e-3)
-    assert mean_cell(belief, 1) == pytest.approx(20 + 10 * math.sin(math.radians(120)), abs=1e-3)
+    # Bin 0 is centred on 90 degrees; the state's heading is 30 degrees off it: 1 m forward is
+    # (cos 120, sin 120) m.
+    model = MotionModel(0.0, drift_noise=0.0)
+    b = point(grid, 5.05, 4.05, math.radians(90))
+    b.fields[MT] = math.radians(30.0)
+    drive(model, b, 1.0, 0.0)
+    assert moments(b)[1][:2] == pytest.approx(
+        (5.05 + math.cos(math.radians(120)), 4.05 + math.sin(math.radians(120))), abs=1e-12)
 
 
 def test_turning_is_exact_and_moves_no_probability_between_bins(grid):
-    model = MotionModel(grid, rotation_noise=math.radians(2.0), drift_noise=0.0)
-    belief = point_mass(grid, 16, 1, 9, var=math.radians(1.0) ** 2)
-    before = belief.dense()
-    model.rotate(belief, math.radians(23.0))
-    assert np.array_equal(belief.dense(), before)
-    # Bin 9 is now centred on 9 x 10 + 23 degrees: the state's heading is exactly that.
-    assert math.degrees(belief.thetas[9] + belief.mu[0, 0, 9]) == pytest.approx(113.0)
+    model = MotionModel(rotation_noise=math.radians(2.0), drift_noise=0.0)
+    b = point(grid, 1.65, 0.15, math.radians(90), math.radians(1.0))
+    before = b.dense()
+    model.rotate(b, math.radians(23.0))
+    assert np.array_equal(b.dense(), before)
+    assert math.degrees(b.headings()[0]) == pytest.approx(113.0)
     expected = math.radians(1.0) ** 2 + model.rotation_variance(math.radians(23.0))
-    assert float(belief.var[0, 0, 9]) == pytest.approx(expected, rel=1e-5)
+    assert b.fields[COVARIANCE][FULL[2][2], 0] == pytest.approx(expected)
 
 
-def test_sub_cell_motion_is_not_lost(grid):
-    model = MotionModel(grid, 0.0)
-    belief = point_mass(grid, 50, 40, 0)
-    for _ in range(10):
-        model.translate(belief, 0.03, 0.0)   # 10 x 0.3 cells
-    assert mean_cell(belief, 0) == pytest.approx(53.0, abs=1e-3)
-    assert peak(belief)[0] == 53
+@pytest.mark.parametrize('heading', [0, 30, 45, 90, 137])
+def test_driving_adds_exactly_the_modelled_spread(grid, heading):
+    # Issue 12's diagnostic: one state driven 2 m in 6 cm steps, no measurement. The histogram
+    # this filter replaced spread it 1.6 times as much along the motion as the noise does (its
+    # resampling's f (1 - f) cells^2); here the belief's covariance is the model's, exactly, and
+    # its mean is where the odometry says, whatever the heading and however the cells are cut.
+    model = MotionModel(translation_noise=0.05, drift_noise=0.0)
+    theta = math.radians(heading)
+    b = point(grid, 4.03, 3.97, theta)
+    for _ in range(33):
+        drive(model, b, 0.06, 0.0)
+    total, mean, cov = moments(b)
+    assert total == pytest.approx(1.0, abs=1e-12)
+    assert mean[:2] == pytest.approx((4.03 + 1.98 * math.cos(theta), 3.97 + 1.98 * math.sin(theta)),
+                                     abs=1e-9)
+    expected = model.translation_variance(0.06) * 33
+    assert cov[:2, :2] == pytest.approx(np.eye(2) * expected, rel=1e-9, abs=1e-12)
+    assert b.size > 1   # 0.33 m of spread: a histogram over cells, not one state
 
 
-def test_noise_spreads_with_motion(grid):
-    model = MotionModel(grid)
-    short, long = point_mass(grid, 50, 40, 0), point_mass(grid, 50, 40, 0)
-    model.translate(short, 0.05, 0.0)
-    model.translate(long, 0.5, 0.0)
-    assert long.argmax()[1] < short.argmax()[1] < 1.0
-
-
-def test_motion_preserves_total_probability_inside_the_grid(grid):
-    model = MotionModel(grid)
-    rng = np.random.default_rng(3)
-    excess = rng.random((20, 20, grid.nk)).astype(np.float32)
-    belief = Belief(grid, excess / excess.sum(), (40, 30), 0, 0.01)
-    for dx, dy, dtheta in [(0.05, 0.01, 0.0), (0.0, 0.0, 0.3), (0.6, -0.4, -1.2), (1.0, 0.0, 3.0)]:
-        model.translate(belief, dx, dy)
-        model.rotate(belief, dtheta)
-        assert belief.total() == pytest.approx(1.0, abs=1e-5)
-        assert belief.excess.min() >= 0.0 and belief.var.min() >= 0.0
+def test_a_heading_spread_turns_into_a_spread_across_the_motion(grid):
+    # No translation noise: a heading of standard deviation tau driven d sideways-spreads by
+    # d tau (the motion's Jacobian), correlated with the heading.
+    model = MotionModel(translation_noise=0.0, drift_noise=0.0)
+    tau = math.radians(2.0)
+    b = point(grid, 2.05, 2.05, 0.0, tau)
+    drive(model, b, 0.5, 0.0)
+    _, mean, cov = moments(b)
+    assert cov[1, 1] == pytest.approx(0.25 * tau * tau, rel=1e-9)
+    assert cov[0, 0] == pytest.approx(0.0, abs=1e-18)
+    assert cov[1, 2] == pytest.approx(0.5 * tau * tau, rel=1e-9)
 
 
 def test_what_is_pushed_past_the_grid_edge_leaves_it(grid):
     # No wall: belief pushed past the last column is dropped (the filter renormalises and keeps
-    # a margin beyond the reported area), none of it piles up in the edge cells.
-    model = MotionModel(grid, 0.0)
-    belief = point_mass(grid, 98, 40, 0)
-    model.translate(belief, 0.5, 0.0)
-    assert belief.total() == pytest.approx(0.0, abs=1e-6)
-    belief = point_mass(grid, 97, 40, 0)
-    model.translate(belief, 0.05, 0.0)   # 97.5: half in 97, half in 98, none lost
-    assert belief.total() == pytest.approx(1.0, abs=1e-6)
-    assert belief.dense()[98, 40, 0] == pytest.approx(0.5, abs=1e-6)
-    # From 98, 1.5 cells in two passes of 0.75: 0.0625 stays in 98, 0.375 ends in 99 and the
-    # rest, past 99, is gone.
-    belief = point_mass(grid, 98, 40, 0)
-    model.translate(belief, 0.15, 0.0)
-    assert belief.total() == pytest.approx(0.4375, abs=1e-6)
-    assert belief.dense()[99, 40, 0] == pytest.approx(0.375, abs=1e-6)
-
-
-def test_y_shift_does_not_leak_between_x_rows(grid):
-    model = MotionModel(grid, 0.0)
-    belief = point_mass(grid, 10, 79, 9)
-    model.translate(belief, 0.1, 0.0)   # +y at the top edge: leaves the grid
-    dense = belief.dense()
-    assert dense[11, 0, 9] == 0.0 and dense.sum() == pytest.approx(0.0, abs=1e-6)
-    belief = point_mass(grid, 10, 0, 27)
-    model.translate(belief, 0.1, 0.0)   # -y at the bottom edge
-    assert belief.dense()[9, 79, 27] == 0.0
+    # a margin beyond the reported area); none of it piles up in the edge cells.
+    model = MotionModel(0.0, drift_noise=0.0)
+    b = point(grid, 9.85, 4.05, 0.0)
+    drive(model, b, 0.5, 0.0)
+    assert b.size == 0 and b.total() == 0.0
+    b = point(grid, 9.85, 4.05, 0.0)
+    drive(model, b, 0.1, 0.0)
+    assert b.total() == pytest.approx(1.0) and b.index[0, 0] == 99
 
 
 def test_driving_widens_the_heading(grid):
-    model = MotionModel(grid, drift_noise=math.radians(3.0))
-    still, driven = point_mass(grid, 16, 1, 9), point_mass(grid, 16, 1, 9)
+    model = MotionModel(drift_noise=math.radians(3.0))
+    still, driven = point(grid, 1.65, 0.15, 1.0), point(grid, 1.65, 0.15, 1.0)
     model.rotate(still, 0.0, distance=0.0)
     model.rotate(driven, 0.0, distance=1.0)
-    assert float(still.var[0, 0, 9]) == 0.0
-    assert float(driven.var[0, 0, 9]) == pytest.approx(math.radians(3.0) ** 2 * 10, rel=1e-5)
+    assert still.fields[COVARIANCE][FULL[2][2], 0] == 0.0
+    assert driven.fields[COVARIANCE][FULL[2][2], 0] == pytest.approx(
+        math.radians(3.0) ** 2 * 10, rel=1e-9)
 
 
-def test_merged_states_keep_the_moment_matched_heading(grid):
-    # Two states facing about +x in cells 50 and 51, headings +2 and -4 degrees off the bin's
-    # centre. Half a cell forward splits each in two: cell 51 gets half of each, and its state
-    # is their mixture: mean heading (0.375 x 2 + 0.125 x -4) / 0.5 = 0.5 degrees, variance
-    # (0.375 x 4 + 0.125 x 16) / 0.5 - 0.25 = 6.75 deg^2; the y pass then moves the merged
-    # state by its own heading: 0.5 sin(0.5 deg) of a cell up.
-    model = MotionModel(grid, 0.0)
-    excess = np.zeros((2, 1, grid.nk), dtype=np.float32)
-    excess[:, 0, 0] = (0.75, 0.25)
-    belief = Belief(grid, excess, (50, 40), 0, 0.0)
-    belief.mu[:, 0, 0] = (math.radians(2.0), math.radians(-4.0))
-    model.translate(belief, 0.05, 0.0)
-    kept = 0.5 * (1.0 - 0.5 * math.sin(math.radians(0.5)))
-    assert belief.dense()[51, 40, 0] == pytest.approx(kept, abs=2e-4)
-    here = (51 - belief.i0, 40 - belief.j0, 0)
-    assert math.degrees(float(belief.mu[here])) == pytest.approx(0.5, abs=0.02)
-    assert math.degrees(math.degrees(float(belief.var[here]))) == pytest.approx(6.75, abs=0.05)
+def test_states_that_meet_in_a_cell_merge_with_their_moments(grid):
+    # Two states 0.06 m apart along x, both facing +x, the rear one at a heading 4 degrees off:
+    # 0.06 m forward files both under one cell, as one state holding both and their mixture's
+    # mean and covariance.
+    model = MotionModel(0.0, drift_noise=0.0)
+    b = point(grid, 5.02, 4.05, 0.0)
+    rear = point(grid, 4.96, 4.05, 0.0)
+    rear.fields[MT] = math.radians(-4.0)
+    b.add(rear.index, rear.fields)
+    b.fields[0] = (0.75, 0.25)
+    model.translate(b, 0.06, 0.0)
+    before = moments(b)
+    b.bucket()
+    assert b.size == 1
+    after = moments(b)
+    assert after[1] == pytest.approx(before[1], abs=1e-12)
+    assert after[2] == pytest.approx(before[2], abs=1e-12)
+    assert math.degrees(after[1][2]) == pytest.approx(-1.0)

@@ -1,109 +1,156 @@
-"""The grid filter's belief: a probability per (x, y, heading-bin) state, kept where it matters.
+"""The grid filter's belief: a probability per (x, y, heading-bin) state, with each state's own
+mean and covariance, kept where it matters.
 
-    P(state) = floor + excess(state)
+    P(state) = floor (inside the floor's window) + w(state)
 
-`floor` is one scalar for every state of the grid; `excess` is non-zero only inside the box, a
-dense (bx, by, bk) array over the cells [i0, i0 + bx) x [j0, j0 + by) of the grid and the heading
-bins k0, k0 + 1, ... (bk of them, modulo the grid's nk). The filter's steps work on the box alone,
-so their cost grows with the belief's support, not with the grid. A box covering the whole grid
-is the dense filter: the same code, the same numbers.
+`floor` is one scalar, the probability of each state of the cells [i0, i1) x [j0, j1) (`window`;
+every heading bin) that has no mass of its own: uniform within its cell and bin. The states
+that hold mass of their own are listed (flat arrays of n states; `index` (3, n): cell i, cell j,
+bin k of `grid`) with `fields` (10, n): their probability w, the mean of their pose as the
+offset (mx, my, mt) from the centre of their cell and bin, and the covariance of the pose
+(xx, xy, xt, yy, yt, tt): each state is a Gaussian component of the belief. A step works on the
+listed states alone, so its cost grows with the belief's support, not with the grid.
 
-Heading within a bin: each state's heading is a Gaussian N(centre of its bin + mu, tau^2) (`mu`
-and `var` = tau^2, box arrays, rad and rad^2), with |mu| kept within REBIN bins: rebin() moves a
-state whose mean has left its bin to the neighbouring bin. So the assignment's 10-degree bins index a
-heading resolved far more finely, and a turn moves every state exactly: bin k is centred at
-k x bin_width + `heading_offset`, and the offset follows the odometry's turns. States outside
-the box hold the floor with mu = 0 and tau^2 = `floor_variance`.
+Why the moments: a histogram moved by a fraction of a cell must be re-gridded, and re-gridding
+spreads it more than the motion does (linear interpolation's variance f (1 - f) cells^2 for a
+fractional shift f: 0.24 cells^2 for 6 cm on 10 cm cells, against the motion noise's 0.15; with
+lab4.bag's calibrated odometry noise 0.06). Here a motion moves each state's mean exactly and adds
+exactly the modelled noise to its covariance; probability changes state only when a mean leaves
+its cell (or bin), and then whole, moment-matched (merge()). Heading bins: bin k is centred at
+k x bin_width + `heading_offset`, which follows the odometry's turns exactly.
 
-After each step the box is cropped to the states whose excess is at least `threshold` times the
-largest, plus `margin` cells (at least one, so the 3 x 3 x 3 estimate window around the most
-likely state lies inside the box); what lay below the threshold outside the new box falls back
-to the floor (at most threshold x peak per state).
+Spread. A state whose variance along x, y or the heading exceeds SPLIT (2) steps^2 is split there
+(spill()), into equal thirds at its mean and one step either side, their other coordinates
+following that one's regression: the thirds hold the state's weight, mean and covariance
+exactly, each 2/3 steps^2 narrower along the split, and Gaussians of standard deviation of at
+least 1.15 steps one step apart add up to a smooth density (ripple below 1e-5). A step is the
+cell (bin), or the whole number of cells (bins) nearest SPLIT_STEP (10 cm, 10 degrees, the
+assignment's cell and bin) where the cells are finer: a state stays a Gaussian up to 14 cm and
+14 degrees (standard deviation) at the default resolution and at 5 cm / 5 degrees alike, small
+enough for the motion and measurement models to be linearised over it; finer cells then file
+and merge the states more finely, they do not make the states narrower (which made the 5 cm
+filter five times slower and no more accurate). In step with a 200,000-particle filter on the
+evaluation suite's lab4-like and edge bags, the belief's standard deviations agree within
+0.3 % and its means within 3 mm. Narrower states (split above 1/6 cells^2 into parts of 1/12,
+a uniform cell's spread) are lumpy at one cell's spacing, and a measurement reads that as a
+sharper prior: against the same particle filter their standard deviations came out 7 % too
+small (docs/localization.md).
 """
 import math
 
 import numpy as np
+from scipy.special import ndtr
 
+# Field rows of Belief.fields.
+W, MX, MY, MT = 0, 1, 2, 3
+COVARIANCE = slice(4, 10)
+MEAN = slice(1, 4)
+# The covariance rows hold the upper triangle of the 3 x 3 (x, y, theta) matrix: entry (P[n],
+# Q[n]) is row 4 + n; FULL[a][b] is the row offset of entry (a, b).
+P = np.array([0, 0, 0, 1, 1, 2])
+Q = np.array([0, 1, 2, 1, 2, 2])
+FULL = np.array([[0, 1, 2], [1, 3, 4], [2, 4, 5]])
+DIAGONAL = np.array([0, 3, 5])
+# A state is split once its variance along x or y or the heading exceeds SPLIT steps^2, a
+# step being a whole number of cells (bins) of about SPLIT_STEP (m, rad) or one cell (bin) if
+# that is larger (see above; SPLIT must exceed the 2/3 steps^2 that a split takes off).
+SPLIT = 2.0
+SPLIT_STEP = (0.1, math.radians(10.0))
+# xy() spreads each state over the cells within this many steps of its own: 4 standard
+# deviations of the widest (SPLIT; tracking states are far narrower).
+XY_REACH = 6
 # A state is moved to the next bin once its mean heading is this many bins from its bin's
 # centre: beyond half a bin, so that a heading near a bin edge is not moved to and fro.
 REBIN = 0.75
-# crop() reallocates the box only when that leaves out at least this share of its states.
-CROP_SAVING = 0.2
-# rebin() moves only states holding at least this share of the most likely state's
-# probability: a state's heading is its own (bin centre + mu) wherever it is filed, the bin only
-# says which histogram cell counts it, and moving states every step would cost more than the
-# step.
-REBIN_SHARE = 1e-3
-
 
 
 class Belief(object):
-    """floor + excess over `grid` (lab4.localization.grid.Grid): the box at cell `origin`
-    (i0, j0) and bin k0, every state of it with heading offset 0 and variance `variance`."""
+    """floor over `window` + the listed states of `grid` (lab4.localization.grid.Grid)."""
 
-    def __init__(self, grid, excess, origin=(0, 0), k0=0, variance=0.0, heading_offset=0.0):
+    def __init__(self, grid, index, fields, floor=0.0, window=None, heading_offset=0.0):
         self.grid = grid
-        # excess, mu and var stacked: one array op moves all three.
-        self.fields = np.stack([excess, np.zeros_like(excess), np.full_like(excess, variance)])
-        self.i0, self.j0 = (int(v) for v in origin)
-        self.k0 = int(k0) % grid.nk
-        self.floor = 0.0
-        self.floor_variance = float(variance)
+        self.index = np.asarray(index, dtype=np.int64).reshape(3, -1)
+        self.fields = np.asarray(fields, dtype=np.float64).reshape(10, -1)
+        self.floor = float(floor)
+        self.window = tuple(window) if window else (0, grid.nx, 0, grid.ny)
         self.heading_offset = float(heading_offset)
+        # merge()'s table from a state of the grid to its place in the list, made when needed.
+        self._table = None
+        # How far a mean may be from its cell's and bin's centre before refile() moves it.
+        self._bounds = np.array([[0.5 * grid.cell], [0.5 * grid.cell], [REBIN * grid.bin_width]])
+        # Cell, cell, bin (3, 1, 1), and their inverse squares: variances in cells^2 and bins^2.
+        self._spacing = np.array([grid.cell, grid.cell, grid.bin_width])[:, None, None]
+        # The upper and lower edge of a cell (bin) from its centre, (2, 3, 1, 1).
+        self._edges = np.stack([0.5 * self._spacing, -0.5 * self._spacing])
+        # A split's step along x, y and the heading: whole cells (bins), at least SPLIT_STEP.
+        self._steps = np.array([grid.cell * max(1, round(SPLIT_STEP[0] / grid.cell)),
+                                grid.cell * max(1, round(SPLIT_STEP[0] / grid.cell)),
+                                grid.bin_width * max(1, round(SPLIT_STEP[1] / grid.bin_width))])
+        self._per_square = 1.0 / self._steps[:, None] ** 2
+
+    @classmethod
+    def gaussian(cls, grid, pose, sigma_xy, sigma_theta):
+        """One state: the Gaussian at world `pose` (x, y, theta) with standard deviations
+        sigma_xy (each axis) and sigma_theta, in bin 0 (which is centred on its heading), split
+        where it is wider than SPLIT."""
+        x, y, theta = pose
+        i, j = (int(v) for v in grid.clipped_index(x, y, 0.0)[:2])
+        fields = np.zeros((10, 1))
+        fields[W] = 1.0
+        fields[MX], fields[MY] = x - grid.xs[i], y - grid.ys[j]
+        fields[4 + FULL[0][0]] = fields[4 + FULL[1][1]] = sigma_xy ** 2
+        fields[4 + FULL[2][2]] = sigma_theta ** 2
+        belief = cls(grid, [[i], [j], [0]], fields, heading_offset=theta)
+        belief.bucket()
+        return belief
+
+    @classmethod
+    def uniform(cls, grid, window):
+        """The floor alone, uniform over the cells `window` (i0, i1, j0, j1) and every bin."""
+        i0, i1, j0, j1 = window
+        return cls(grid, np.zeros((3, 0)), np.zeros((10, 0)),
+                   1.0 / ((i1 - i0) * (j1 - j0) * grid.nk), window)
 
     @property
-    def excess(self):
-        return self.fields[0]
+    def size(self):
+        """Number of listed states."""
+        return self.index.shape[1]
 
     @property
-    def mu(self):
-        return self.fields[1]
+    def floor_count(self):
+        """Number of states the floor covers."""
+        i0, i1, j0, j1 = self.window
+        return (i1 - i0) * (j1 - j0) * self.grid.nk
 
     @property
-    def var(self):
-        return self.fields[2]
+    def weights(self):
+        return self.fields[W]
 
-    @property
-    def window(self):
-        """(i0, i1, j0, j1): the box's cells along x and y, [i0, i1) x [j0, j1)."""
-        bx, by, _ = self.excess.shape
-        return self.i0, self.i0 + bx, self.j0, self.j0 + by
+    def centres(self):
+        """(x, y, heading) of the centre of each listed state's cell and bin (m, m, rad)."""
+        i, j, k = self.index
+        g = self.grid
+        return g.xs[i], g.ys[j], k * g.bin_width + self.heading_offset
 
-    @property
-    def bins(self):
-        """The grid heading bin of each of the box's bins."""
-        return (self.k0 + np.arange(self.excess.shape[2])) % self.grid.nk
+    def headings(self):
+        """Mean heading of each listed state (rad)."""
+        return self.index[2] * self.grid.bin_width + (self.heading_offset + self.fields[MT])
 
-    @property
-    def full(self):
-        """True when the box is the whole grid (the dense filter)."""
-        return self.excess.shape == self.grid.shape
-
-    @property
-    def outside(self):
-        """Number of states outside the box."""
-        return self.grid.size - self.excess.size
-
-    @property
-    def thetas(self):
-        """Centre heading of each of the box's bins (radians)."""
-        return (self.k0 + np.arange(self.excess.shape[2])) * self.grid.bin_width + \
-            self.heading_offset
-
-    def probability(self):
-        """P over the box."""
-        return self.excess + self.excess.dtype.type(self.floor) if self.floor else self.excess
+    def poses(self):
+        """Mean pose (x, y, heading) of each listed state."""
+        x, y, theta = self.centres()
+        f = self.fields
+        return x + f[MX], y + f[MY], theta + f[MT]
 
     def total(self):
-        return float(self.excess.sum(dtype=np.float64)) + self.floor * self.grid.size
+        return float(self.fields[W].sum()) + self.floor * self.floor_count
 
     def normalise(self):
-        """Scale to a total of 1 (motion drops what leaves the grid); False (and unchanged)
-        when nothing is left."""
+        """Scale to a total of 1; False (and unchanged) when nothing is left."""
         total = self.total()
         if not total > 0:
             return False
-        self.fields[0] *= self.fields.dtype.type(1.0 / total)
+        self.fields[W] /= total
         self.floor /= total
         return True
 
@@ -111,185 +158,210 @@ class Belief(object):
         """Turn every state by `angle` (exactly: the bins' offset) and add `variance` to each
         state's heading variance."""
         self.heading_offset = (self.heading_offset + angle) % (2.0 * math.pi)
-        self.fields[2] += self.fields.dtype.type(variance)
-        self.floor_variance += variance
+        self.fields[4 + FULL[2][2]] += variance
 
-    def _resize(self, spans):
-        """Take the box to the cell and bin ranges spans = ((a0, a1), (b0, b1), (c0, c1)),
-        relative to the box (they may reach beyond it: padding there)."""
-        shape = self.excess.shape
-        if all((lo, hi) == (0, n) for (lo, hi), n in zip(spans, shape)):
-            return
-        inner = tuple(slice(max(lo, 0), min(hi, n)) for (lo, hi), n in zip(spans, shape))
-        where = tuple(slice(s.start - lo, s.stop - lo) for s, (lo, _) in zip(inner, spans))
-        new = np.empty((3,) + tuple(hi - lo for lo, hi in spans), dtype=self.fields.dtype)
-        if new[0].shape != self.excess[inner].shape:
-            new[0], new[1], new[2] = 0.0, 0.0, self.floor_variance
-        new[(slice(None),) + where] = self.fields[(slice(None),) + inner]
-        self.fields = new
-        self.i0 += spans[0][0]
-        self.j0 += spans[1][0]
-        self.k0 = (self.k0 + spans[2][0]) % self.grid.nk
+    def add(self, index, fields):
+        """List more states (e.g. the floor's, scored by a measurement); merge() joins the ones
+        that share a state."""
+        self.index = np.concatenate([self.index, index], axis=1)
+        self.fields = np.concatenate([self.fields, fields], axis=1)
 
-    def pad(self, cells_x, cells_y, bins=0):
-        """Grow the box by that many cells on each side (within the grid) and heading bins on
-        each side (at most all of them), excess 0 there."""
-        i0, i1, j0, j1 = self.window
+    def keep(self, mask):
+        """Keep the listed states where `mask` is True."""
+        if not mask.all():
+            self.index = self.index[:, mask]
+            self.fields = self.fields[:, mask]
+
+    def spill(self):
+        """Split each state whose variance along x, y or the heading exceeds SPLIT steps^2,
+        along the one of them it exceeds most, into three equal thirds: one at its mean and two
+        a step either side, along the direction in which the other coordinates follow that one
+        (the covariance's column), each 2/3 steps^2 narrower there: the parts' weights and
+        moments add up exactly to the state's. True if any state was split."""
+        cov = self.fields[COVARIANCE]
+        ratio = cov[DIAGONAL] * self._per_square
+        if not (ratio > SPLIT).any():
+            return False
+        axis = np.argmax(ratio, axis=0)
+        big = np.flatnonzero(ratio[axis, np.arange(len(axis))] > SPLIT)
+        axis = axis[big]
+        step = self._steps[axis]
+        parent = self.fields[:, big]
+        column = parent[COVARIANCE][FULL[axis].T, np.arange(len(big))]
+        direction = column / column[axis, np.arange(len(big))]
+        # Thirds one step apart have the spread 2/3 step^2 between them.
+        reduced = parent[COVARIANCE] - (2.0 / 3.0) * step * step * direction[P] * direction[Q]
+        third = parent[W] / 3.0
+        self.fields[W, big] = third
+        self.fields[COVARIANCE, big] = reduced
+        parts = [self.fields]
+        for sign in (-1.0, 1.0):
+            part = np.empty_like(parent)
+            part[W] = third
+            part[MEAN] = parent[MEAN] + sign * step * direction
+            part[COVARIANCE] = reduced
+            parts.append(part)
+        self.index = np.concatenate([self.index, self.index[:, big], self.index[:, big]], axis=1)
+        self.fields = np.concatenate(parts, axis=1)
+        return True
+
+    def bucket(self):
+        """Split what is wider than SPLIT steps^2 and refile(), in passes (each pass's parts are
+        merged where they meet before the next) until no state is wider."""
+        while self.spill():
+            self.refile()
+        self.refile()
+
+    def refile(self):
+        """File every state under the cell holding its mean and the bin within REBIN bins of it,
+        drop what left the grid and merge the states that now share a cell and bin (nothing to
+        do when every mean is still in its own)."""
         g = self.grid
-        bk = self.excess.shape[2]
-        grow = min(bins, (g.nk - bk) // 2)
-        extra = g.nk - bk - 2 * grow if bins > grow else 0
-        self._resize(((max(i0 - cells_x, 0) - i0, min(i1 + cells_x, g.nx) - i0),
-                      (max(j0 - cells_y, 0) - j0, min(j1 + cells_y, g.ny) - j0),
-                      (-grow, bk + grow + extra)))
+        f = self.fields
+        if not (np.abs(f[MEAN]) > self._bounds).any():
+            return
+        cells = np.rint(f[MX:MY + 1] * (1.0 / g.cell))
+        turns = f[MT] * (1.0 / g.bin_width)
+        bins = np.rint(turns) * (np.abs(turns) > REBIN)
+        f[MX:MY + 1] -= cells * g.cell
+        f[MT] -= bins * g.bin_width
+        index = self.index
+        index[:2] += cells.astype(np.int64)
+        index[2] = (index[2] + bins.astype(np.int64)) % g.nk
+        self.keep((index[0] >= 0) & (index[0] < g.nx) & (index[1] >= 0) & (index[1] < g.ny))
+        self.merge()
 
-    def expand(self):
-        """The box becomes the whole grid."""
-        self.pad(self.grid.nx, self.grid.ny, self.grid.nk)
+    def merge(self):
+        """One state per cell and bin: states filed under the same one are joined, probabilities
+        added and mean and covariance moment-matched (np.bincount over the listed states, with a
+        table over the grid's states instead of a sort)."""
+        n = self.size
+        if n < 2:
+            return
+        g = self.grid
+        i, j, k = self.index
+        which, last = self._slots((i * g.ny + j) * g.nk + k)
+        m = int(last.sum())
+        if m == n:
+            return
+        f = self.fields
+        w = f[W]
+        mean = f[MEAN]
+        raw = np.empty((10, n))
+        raw[W] = w
+        raw[MEAN] = w * mean
+        raw[COVARIANCE] = w * (f[COVARIANCE] + mean[P] * mean[Q])
+        sums = np.bincount((which + m * np.arange(10)[:, None]).ravel(), raw.ravel(),
+                           minlength=10 * m).reshape(10, m)
+        weight = sums[W]
+        sums[1:] /= np.where(weight > 0, weight, 1.0)
+        sums[COVARIANCE] -= sums[MEAN][P] * sums[MEAN][Q]
+        self.index = self.index[:, last]
+        self.fields = sums
 
-    def crop(self, threshold, margin=1):
-        """Shrink the box to the states holding excess >= threshold x the largest, plus `margin`
-        cells (at least 1); threshold 0 keeps the box as it is (the dense filter)."""
-        if not threshold > 0:
-            return
-        e = self.excess
-        cut = e.dtype.type(threshold * float(e.max()))
-        if not cut > 0:
-            return
-        margin = max(int(margin), 1)
-        top = e.max(axis=2)
-        spans = []
-        for axis in (0, 1):
-            above = np.flatnonzero(top.max(axis=1 - axis) >= cut)
-            spans.append((max(int(above[0]) - margin, 0),
-                          min(int(above[-1]) + 1 + margin, e.shape[axis])))
-        start, end = _bin_span(e.max(axis=(0, 1)) >= cut, e.shape[2] == self.grid.nk)
-        kept = (spans[0][1] - spans[0][0]) * (spans[1][1] - spans[1][0]) * (end - start)
-        if kept > (1.0 - CROP_SAVING) * e.size:
-            return
-        if end > e.shape[2]:
-            # The run wraps past the last bin: turn the box so that it starts at bin 0.
-            self.fields = np.roll(self.fields, -start, axis=3)
-            self.k0 = (self.k0 + start) % self.grid.nk
-            start, end = 0, end - start
-        self._resize(spans + [(start, end)])
+    def _slots(self, key):
+        """(slot of each of the keys (states of the grid, flat), mask of the keys that are the
+        last of theirs): slots number the distinct keys in the order of their last occurrence,
+        through a table over the grid's states instead of a sort."""
+        if self._table is None:
+            self._table = np.empty(self.grid.size, dtype=np.int64)
+        table = self._table
+        n = len(key)
+        table[key] = np.arange(n)
+        last_of = table[key]
+        last = last_of == np.arange(n)
+        return (np.cumsum(last) - 1)[last_of], last
 
-    def rebin(self):
-        """Move each state (of REBIN_SHARE of the peak or more) whose mean heading is more than
-        REBIN bins from its bin's centre to the neighbouring bin, merging it there
-        (probabilities add, headings moment-matched). Few states move at a time: they are
-        moved one by one, not the whole box."""
-        half = self.mu.dtype.type(REBIN * self.grid.bin_width)
-        far = np.abs(self.mu) > half
-        if not far.any():
+    def crop(self, threshold):
+        """Drop the states holding less than `threshold` x the largest (their probability
+        returns to the floor's share of it); threshold 0 keeps every state with probability
+        (the dense filter)."""
+        w = self.fields[W]
+        if not len(w):
             return
-        far &= self.excess >= self.excess.dtype.type(REBIN_SHARE * float(self.excess.max()))
-        ii, jj, kk = np.nonzero(far)
-        if not len(ii):
-            return
-        bk = self.excess.shape[2]
-        if bk < self.grid.nk and (kk.min() == 0 or kk.max() == bk - 1):
-            before = self.k0
-            self.pad(0, 0, 1)
-            kk = (kk + (before - self.k0)) % self.grid.nk
-            bk = self.excess.shape[2]
-        e, mu, var = self.fields
-        step = np.where(mu[ii, jj, kk] > 0, 1, -1)
-        source = (ii, jj, kk)
-        target = (ii, jj, (kk + step) % bk)
-        moved = e[source]
-        offset = mu[source] - step * self.grid.bin_width
-        second = moved * (var[source] + offset * offset)
-        # The floor stays behind where a state moved away.
-        e[source], mu[source], var[source] = 0.0, 0.0, self.floor_variance
-        flat = np.ravel_multi_index(target, e.shape)
-        cells, which = np.unique(flat, return_inverse=True)
-        add = [np.bincount(which, weights=w) for w in (moved, moved * offset, second)]
-        e, mu, var = (a.reshape(-1) for a in self.fields)
-        held = e[cells] + self.floor
-        mass = held + add[0]
-        mean = (held * mu[cells] + add[1]) / mass
-        spread = (held * (var[cells] + mu[cells] ** 2) + add[2]) / mass - mean * mean
-        e[cells] = mass - self.floor
-        mu[cells] = mean
-        var[cells] = np.maximum(spread, 0.0)
+        self.keep(w >= threshold * float(w.max()) if threshold > 0 else w > 0)
 
     def argmax(self):
-        """(i, j, k) of the most likely state (grid indices) and its probability."""
-        flat = int(self.excess.argmax())
-        i, j, m = np.unravel_index(flat, self.excess.shape)
-        return ((int(i) + self.i0, int(j) + self.j0, (int(m) + self.k0) % self.grid.nk),
-                float(self.excess.flat[flat]) + self.floor)
+        """Position in the list of the listed state of the largest probability, or None."""
+        return int(np.argmax(self.fields[W])) if self.size else None
 
-    def around(self, i, j, k, cells=1):
-        """The states within `cells` cells and one bin of (i, j, k) (which is in the box):
-        (probabilities (a, b, 3), their mean headings (a, b, 3) in rad, (i0, i1), (j0, j1)).
-        Cells outside the box hold the floor alone and are left out; bins outside it are given
-        the floor."""
-        b0, b1, c0, c1 = self.window
-        i0, i1 = max(i - cells, b0), min(i + cells + 1, b1)
-        j0, j1 = max(j - cells, c0), min(j + cells + 1, c1)
-        part = (slice(i0 - b0, i1 - b0), slice(j0 - c0, j1 - c0))
-        nk, bk = self.grid.nk, self.excess.shape[2]
-        m = (k - self.k0) % nk
-        theta = np.arange(k - 1, k + 2) * self.grid.bin_width + self.heading_offset
-        if 1 <= m <= bk - 2:
-            p = self.excess[part + (slice(m - 1, m + 2),)] + self.floor
-            return p, theta + self.mu[part + (slice(m - 1, m + 2),)], (i0, i1), (j0, j1)
-        local = (np.arange(k - 1, k + 2) - self.k0) % nk
-        inside = local < bk
-        index = np.where(inside, local, 0)
-        p = np.where(inside, self.excess[part][:, :, index], 0.0) + self.floor
-        mu = np.where(inside, self.mu[part][:, :, index], 0.0)
-        return p, theta + mu, (i0, i1), (j0, j1)
+    def near(self, state, cells, bins=1):
+        """Mask of the listed states within `cells` cells and `bins` bins of `state` (i, j, k),
+        or None when that is every listed state (they all lie within so many of each other)."""
+        index = self.index
+        if index.shape[1] == 1:
+            return None
+        span = np.ptp(index, axis=1)
+        if span[0] <= cells and span[1] <= cells and span[2] <= bins:
+            return None
+        nk = self.grid.nk
+        turn = (index[2] - (state[2] - nk // 2)) % nk - nk // 2
+        return (np.abs(index[:2] - np.reshape(state[:2], (2, 1))) <= cells).all(axis=0) & (
+            np.abs(turn) <= bins)
+
+    def _shares(self, offsets, axes):
+        """Each listed state's Gaussian integrated over the cells (bins) `offsets` (whole cells
+        from its own, (axes, m, n) or broadcastable to it) along the first `axes` of x, y and
+        the heading: (axes, m, n), axis by axis."""
+        f = self.fields
+        spread = np.sqrt(f[COVARIANCE][DIAGONAL[:axes]])[:, None, :] + 1e-15
+        centre = offsets * self._spacing[:axes] - f[MEAN][:axes, None, :]
+        edges = ndtr((centre + self._edges[:, :axes]) / spread)
+        return edges[0] - edges[1]
+
+    def probability(self, state):
+        """The probability of `state` (i, j, k): the listed states' Gaussians integrated over
+        its cell and bin (axis by axis), plus the floor's."""
+        nk = self.grid.nk
+        offsets = np.reshape(state, (3, 1)) - self.index
+        offsets[2] = (offsets[2] + nk // 2) % nk - nk // 2
+        share = self._shares(offsets[:, None, :], 3)[:, 0]
+        i0, i1, j0, j1 = self.window
+        floor = self.floor if i0 <= state[0] < i1 and j0 <= state[1] < j1 else 0.0
+        return float(np.dot(share[0] * share[1] * share[2], self.fields[W])) + floor
+
+    def floor_states(self, i, j, k):
+        """(index (3, m), fields (10, m)) of the floor's states (i, j, k) (arrays) as listed
+        states of probability `floor`, uniform within their cell and bin."""
+        g = self.grid
+        index = np.stack([i, j, k]).astype(np.int64)
+        fields = np.zeros((10, index.shape[1]))
+        fields[W] = self.floor
+        fields[4 + FULL[0][0]] = fields[4 + FULL[1][1]] = g.cell ** 2 / 12.0
+        fields[4 + FULL[2][2]] = g.bin_width ** 2 / 12.0
+        return index, fields
 
     def xy(self, i0, j0, nx, ny):
-        """The belief summed over heading on the nx x ny cells from grid cell (i0, j0)."""
-        out = np.full((nx, ny), self.floor * self.grid.nk)
-        b0, b1, c0, c1 = self.window
-        x0, x1 = max(b0, i0), min(b1, i0 + nx)
-        y0, y1 = max(c0, j0), min(c1, j0 + ny)
+        """The belief summed over heading on the nx x ny cells from grid cell (i0, j0): each
+        listed state's Gaussian integrated over the cells within XY_REACH steps of its own (x
+        and y axis by axis), plus the floor."""
+        out = np.zeros((nx, ny))
+        a0, a1, b0, b1 = self.window
+        x0, x1, y0, y1 = max(a0, i0), min(a1, i0 + nx), max(b0, j0), min(b1, j0 + ny)
         if x0 < x1 and y0 < y1:
-            # einsum's summing loop is several times faster than sum(axis=2) on the last axis.
-            out[x0 - i0:x1 - i0, y0 - j0:y1 - j0] += np.einsum(
-                'ijk->ij', self.excess[x0 - b0:x1 - b0, y0 - c0:y1 - c0])
+            out[x0 - i0:x1 - i0, y0 - j0:y1 - j0] = self.floor * self.grid.nk
+        if not self.size:
+            return out
+        cells = XY_REACH * int(round(self._steps[0] / self.grid.cell))
+        reach = np.arange(-cells, cells + 1)[:, None]
+        share = self._shares(reach, 2)
+        # (dx, dy, state) masses and their cells.
+        masses = share[0][:, None, :] * share[1][None, :, :] * self.fields[W]
+        i = self.index[0] - i0 + reach[:, :, None]
+        j = self.index[1] - j0 + reach.T[:, :, None]
+        i, j = np.broadcast_arrays(i, j)
+        inside = (i >= 0) & (i < nx) & (j >= 0) & (j < ny)
+        out += np.bincount(i[inside] * ny + j[inside], masses[inside],
+                           minlength=nx * ny).reshape(nx, ny)
         return out
 
     def dense(self):
         """The whole belief as one array of grid.shape (for tests and inspection: it costs the
         whole grid)."""
-        out = np.full(self.grid.shape, self.floor, dtype=self.excess.dtype)
+        g = self.grid
+        out = np.zeros(g.shape)
         i0, i1, j0, j1 = self.window
-        out[i0:i1, j0:j1][:, :, self.bins] += self.excess
+        out[i0:i1, j0:j1] = self.floor
+        i, j, k = self.index
+        out.flat[:] += np.bincount((i * g.ny + j) * g.nk + k, self.fields[W], minlength=g.size)
         return out
-
-
-def _bin_span(occupied, circle):
-    """(first, last + 1) of the box's occupied heading bins; on a full circle of bins, the
-    shortest run covering them, whose end lies beyond the last bin when it wraps."""
-    above = np.flatnonzero(occupied)
-    n = len(occupied)
-    if not circle:
-        return int(above[0]), int(above[-1]) + 1
-    if len(above) == n:
-        return 0, n
-    # The run leaves out the longest gap between occupied bins around the circle.
-    gaps = np.diff(np.append(above, above[0] + n))
-    widest = int(np.argmax(gaps))
-    start = int(above[(widest + 1) % len(above)])
-    end = int(above[widest]) + 1
-    return start, end if end > start else end + n
-
-
-def from_moments(moments, floor, floor_variance):
-    """Stacked (excess, mu, var) from stacked (probability, first and second heading moments)
-    of each state, its floor included; a state without probability gets mu 0 and
-    floor_variance."""
-    mass, first, second = moments
-    held = mass > 0
-    mu = np.divide(first, mass, out=np.zeros_like(mass), where=held)
-    var = np.divide(second, mass, out=np.full_like(mass, floor_variance), where=held) - mu * mu
-    np.maximum(var, 0.0, out=var)
-    if floor:
-        mass -= mass.dtype.type(floor)
-    return np.stack([mass, mu, var])

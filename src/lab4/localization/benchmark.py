@@ -2,17 +2,20 @@
 
 Prints per resolution, for the known start and for global mode: wall time in total and per
 phase (bag read, motion, measurement, the rest: estimates and bookkeeping), the filter's own
-wall and CPU time, steps per second, the active box (mean and largest share of the filter's
-states), peak memory, and the tag reprojection residuals: predictive (each detection against
-the estimate before its own update, the honest figure), posterior and odometry alone. Then the
-particle filter baseline (lab4.localization.particle_filter) on the same bag, with the same
-parameters. Without resolution flags it runs the default resolution (config/localize.yaml) and
+wall and CPU time, steps per second, the states the belief holds (mean and largest, as shares
+of the filter's states), peak memory, and the tag reprojection residuals: predictive (each
+detection against the estimate before its own update, the honest figure), posterior and
+odometry alone. Then the particle filter baseline (lab4.localization.particle_filter) on the
+same bag, with the same parameters (seed 0; --seeds N adds its medians over the seeds
+0..N-1). Without resolution flags it runs the default resolution (config/localize.yaml) and
 5 cm / 5 degrees (72 heading bins).
 """
 import os
 import resource
 import sys
 import time
+
+import numpy as np
 
 from lab4.common.command_line import Parser, non_negative_int
 from lab4.localization.bag_reader import BagError, read_bag
@@ -33,14 +36,14 @@ def peak_memory_mb():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def run_once(stream, tags, params, initial_pose, particles=0):
-    """Run the grid filter (or with `particles`, the particle filter) over `stream`; a dict of
-    figures."""
+def run_once(stream, tags, params, initial_pose, particles=0, seed=0):
+    """Run the grid filter (or with `particles`, the particle filter of `seed`) over `stream`; a
+    dict of figures."""
     grid = make_grid(params)
     wall, cpu = time.perf_counter(), time.process_time()
     arguments = dict(filter_arguments(params), initial_pose=initial_pose)
     if particles:
-        localizer = ParticleFilter(grid, tags, particles=particles, **arguments)
+        localizer = ParticleFilter(grid, tags, particles=particles, seed=seed, **arguments)
     else:
         localizer = GridFilter(grid, tags, **arguments)
     residuals = Residuals(tags)
@@ -65,10 +68,10 @@ def report(figures, read_seconds, indent='  '):
         'steps %d (%d motion, %d measurement): %.0f steps/s'
         % (c['steps'], c['motion'], c['measurement'], c['steps'] / figures['run'])]
     if isinstance(f, GridFilter):
-        lines.append('active box: mean %.0f states, largest %d (%.2f %% and %.1f %% of the '
+        lines.append('states held: mean %.0f, largest %d (%.4f %% and %.3f %% of the '
                      "filter's %d); %d measurements over the whole grid"
-                     % (f.box_mean, f.largest_box, 100.0 * f.box_mean / f.states.size,
-                        100.0 * f.largest_box / f.states.size, f.states.size,
+                     % (f.belief_mean, f.largest_belief, 100.0 * f.belief_mean / f.states.size,
+                        100.0 * f.largest_belief / f.states.size, f.states.size,
                         c['dense_updates']))
     lines += [
         'peak memory %.0f MB (max RSS so far)' % figures['memory'],
@@ -89,6 +92,9 @@ def main(argv=None):
     parser.add_argument('--initial-pose', choices=sorted(MODES), default='both')
     parser.add_argument('--particles', type=non_negative_int, default=PARTICLES,
                         help='particle filter baseline size, 0 = none (default %(default)s)')
+    parser.add_argument('--seeds', type=non_negative_int, default=1,
+                        help='also the particle filter\'s medians over the seeds 0..N-1 '
+                             '(default %(default)s: seed 0 alone)')
     args = parser.parse_args(argv)
     try:
         defaults = load_params(args.params)
@@ -120,6 +126,16 @@ def main(argv=None):
             params = dict(defaults, cell=resolutions[0][0], heading_bins=resolutions[0][1])
             print(report(run_once(stream, tags, params, 'known', args.particles), read_seconds),
                   flush=True)
+            if args.seeds > 1:
+                runs = [run_once(stream, tags, params, 'known', args.particles, seed)
+                        for seed in range(args.seeds)]
+                median = lambda values: float(np.median(values))
+                (fm, fp), (pm, pp) = [[median([r['residuals'][kind][n] for r in runs])
+                                       for n in (0, 1)] for kind in (0, 1)]
+                print('  over the seeds 0..%d (medians): filter %.2f s; predictive median %.3f m '
+                      'p95 %.3f m, posterior median %.3f m p95 %.3f m'
+                      % (args.seeds - 1, median([r['run'] for r in runs]), pm, pp, fm, fp),
+                      flush=True)
     except (BagError, TagMapError, GridError, SettingsError, ValueError) as err:
         defaulted = [name for name in ('bag', 'tags') if getattr(args, name) ==
                      parser.get_default(name) and not os.path.exists(getattr(args, name))]

@@ -6,7 +6,8 @@ the particle filter baseline and odometry alone; every run is scored against the
 trajectory_score: median / p95 / max position error, the share of steps whose printed cell is the
 true cell and within one cell of it. The filter parameters are config/localize.yaml's (or
 --params), never tuned per scenario: the suite is where calibrated values are checked on bags
-they were not fitted to.
+they were not fitted to. With --seeds N the particle filter also runs with the seeds 0..N-1 and a
+row `particles` gives the median of each figure over them (one seed may be lucky).
 """
 import argparse
 import os
@@ -26,8 +27,8 @@ from lab4.localization.grid_filter import GridFilter
 from lab4.localization.particle_filter import ParticleFilter
 from lab4.localization.settings import SettingsError, filter_arguments, load_params, make_grid
 from lab4.localization.tag_map import TagMapError, load_tags
-from lab4.localization.trajectory_score import (TRUTH_COLUMNS, ScoreError, odometry_estimate,
-                                                read_columns, score)
+from lab4.localization.trajectory_score import (TRUTH_COLUMNS, Score, ScoreError,
+                                                odometry_estimate, read_columns, score)
 
 # name, what it tests, make_synthetic_bag flags (on top of --seed and the shipped tag map).
 Scenario = namedtuple('Scenario', 'name what flags')
@@ -89,20 +90,27 @@ def series(steps):
     return {name: np.array(values, dtype=float) for name, values in columns.items()}
 
 
-def run_filter(kind, grid, tags, params, events, particles=PARTICLES):
+def run_filter(kind, grid, tags, params, events, particles=PARTICLES, seed=0):
     """(steps, wall seconds) of the grid or particle filter over `events`."""
     started = time.perf_counter()
     if kind == 'grid':
         localizer = GridFilter(grid, tags, **filter_arguments(params))
     else:
-        localizer = ParticleFilter(grid, tags, particles=particles, **filter_arguments(params))
+        localizer = ParticleFilter(grid, tags, particles=particles, seed=seed,
+                                   **filter_arguments(params))
     steps = list(localizer.run(events))
     return steps, time.perf_counter() - started
 
 
-def evaluate(name, bag, truth_path, tags, params, resolutions, particles):
-    """Results of the grid filter at each resolution, then the particle filter (if particles)
-    and odometry alone, scored on the first resolution's cells, for one scenario."""
+def median_score(scores):
+    """The median of each figure over `scores` (Score tuples)."""
+    return Score._make(float(np.median([getattr(s, f) for s in scores])) for f in Score._fields)
+
+
+def evaluate(name, bag, truth_path, tags, params, resolutions, particles, seeds=1):
+    """Results of the grid filter at each resolution, then the particle filter (if particles;
+    seed 0, and with seeds > 1 the median over the seeds 0..seeds-1) and odometry alone, scored
+    on the first resolution's cells, for one scenario."""
     stream = read_bag(bag, params['odom_topic'], params['tag_topic'])
     truth = read_columns(truth_path, TRUTH_COLUMNS)
     results = []
@@ -110,13 +118,18 @@ def evaluate(name, bag, truth_path, tags, params, resolutions, particles):
     for n, (cell, bins) in enumerate(resolutions):
         p = dict(params, cell=cell, heading_bins=bins)
         grid = make_grid(p)
-        methods = ['grid'] + (['particle'] if particles and n == 0 else [])
-        for method in methods:
-            steps, seconds = run_filter(method, grid, tags, p, stream.events, particles)
-            estimate = series(steps)
-            stamps = estimate['stamp'] if stamps is None else stamps
-            results.append(Result(name, method, (cell, bins), score(estimate, truth, grid),
-                                  seconds))
+        steps, seconds = run_filter('grid', grid, tags, p, stream.events)
+        estimate = series(steps)
+        stamps = estimate['stamp'] if stamps is None else stamps
+        results.append(Result(name, 'grid', (cell, bins), score(estimate, truth, grid), seconds))
+        if particles and n == 0:
+            runs = [run_filter('particle', grid, tags, p, stream.events, particles, seed)
+                    for seed in range(seeds)]
+            scores = [score(series(steps), truth, grid) for steps, _ in runs]
+            results.append(Result(name, 'particle', (cell, bins), scores[0], runs[0][1]))
+            if seeds > 1:
+                results.append(Result(name, 'particles', (cell, bins), median_score(scores),
+                                      float(np.median([r[1] for r in runs]))))
     cell, bins = resolutions[0]
     p = dict(params, cell=cell, heading_bins=bins)
     grid = make_grid(p)
@@ -125,13 +138,13 @@ def evaluate(name, bag, truth_path, tags, params, resolutions, particles):
     return results
 
 
-HEADER = ('# scenario   method     resolution      median    p95    max   cell  within one  '
+HEADER = ('# scenario   method     resolution     median     p95     max   cell  within one  '
           'steps  seconds')
 
 
 def row(r):
     s = r.score
-    return ('%-12s %-10s %4.2f m/%2.0f deg  %6.3f %6.3f %6.3f %5.1f %%  %5.1f %%  %6d  %6.2f'
+    return ('%-12s %-10s %4.2f m/%2.0f deg  %6.4f  %6.4f  %6.4f %5.1f %%  %5.1f %%  %6d  %6.2f'
             % (r.scenario, r.method, r.resolution[0], 360.0 / r.resolution[1], s.median, s.p95,
                s.max, s.cell, s.cell_or_neighbour, s.steps, r.seconds))
 
@@ -145,8 +158,8 @@ def worst(results):
             keys.append((r.method, r.resolution))
     for method, resolution in keys:
         mine = [r.score for r in results if (r.method, r.resolution) == (method, resolution)]
-        lines.append('worst of %d scenarios: %-10s %4.2f m/%2.0f deg: median %.3f p95 %.3f max '
-                     '%.3f m, cell %.1f %%, within one cell %.1f %%'
+        lines.append('worst of %d scenarios: %-10s %4.2f m/%2.0f deg: median %.4f p95 %.4f max '
+                     '%.4f m, cell %.1f %%, within one cell %.1f %%'
                      % (len(mine), method, resolution[0], 360.0 / resolution[1],
                         max(s.median for s in mine), max(s.p95 for s in mine),
                         max(s.max for s in mine), min(s.cell for s in mine),
@@ -167,6 +180,9 @@ def main(argv=None):
     parser.add_argument('--heading-bins', type=positive_int)
     parser.add_argument('--particles', type=non_negative_int, default=PARTICLES,
                         help='particle filter baseline size, 0 = none (default %(default)s)')
+    parser.add_argument('--seeds', type=positive_int, default=1,
+                        help='also the median over the particle filter seeds 0..N-1 (default '
+                             '%(default)s: seed 0 alone)')
     parser.add_argument('--keep', metavar='DIR', help='write the bags into DIR and keep them')
     args = parser.parse_args(argv)
     chosen = [n for n in args.scenarios.split(',') if n]
@@ -197,7 +213,7 @@ def main(argv=None):
         for scenario in scenarios:
             bag, truth = bags[scenario.name]
             for r in evaluate(scenario.name, bag, truth, tags, params, resolutions,
-                              args.particles):
+                              args.particles, args.seeds):
                 results.append(r)
                 say(row(r))
         for line in worst(results):

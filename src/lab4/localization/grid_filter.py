@@ -7,62 +7,57 @@ is clipped to the reported grid (an estimate in the margin prints the nearest ed
 metric pose is not clipped), and belief_xy() is the reported part. What leaves `states` is
 dropped and the rest renormalised.
 
-Belief (lab4.localization.belief): a probability per (x, y, heading bin) state, each state's
-heading a Gaussian within its bin (mean and variance), stored as a uniform floor plus an active
-box, cropped after every step to the states above `active_threshold` times the peak plus
-`active_margin` metres, so a step costs the belief's support, not the grid.
-`active_threshold: 0` keeps the box the whole grid: the dense filter. Global mode starts from a
-box over the whole reported area, which shrinks once the belief concentrates.
+Belief (lab4.localization.belief): a probability per (x, y, heading bin) state, each state with
+the mean and covariance of its pose, stored as a uniform floor plus the listed states holding
+mass of their own, cropped after every step to those above `active_threshold` times the most
+likely one, so a step costs the belief's support, not the grid. `active_threshold: 0` keeps
+every state (the dense filter: every state of the grid is scored by every measurement). Global
+mode starts from the floor alone, uniform over the reported area: its first measurement scores
+the floor's states.
 
 Steps and odometry accumulation: lab4.localization.localizer. Motion: motion_model. Measurement:
-measurement_model, over the box. States outside the box hold the floor alone; their share of the
-posterior is at most floor x (states outside) / (the box's posterior sum), or floor x the
-measurement's likelihood summed over the grid (MeasurementModel.floor_bound), and when neither
-bound is below SPARSE_TOLERANCE (a measurement the box explains badly: the filter may be lost)
-the box becomes the whole grid for this measurement, which then is the dense filter's update.
+measurement_model, over the listed states. The floor's states are left out of a measurement
+while their share of the posterior is at most floor x (their number) / (the listed states'
+posterior sum), or floor x the measurement's likelihood summed over them
+(MeasurementModel.floor_bound); when neither bound is below SPARSE_TOLERANCE (a measurement the
+listed states explain badly: the filter may be lost) they are scored too, in chunks of cells
+ordered by their range factors' product (an upper bound of each of their states' likelihood),
+until no state of the next chunk could reach `active_threshold` of the best: the dense
+filter's update without building the whole grid at once.
 
-Estimate: the most likely state (at its own mean heading), or the probability-weighted mean of
-the states around it (`estimate: mean`: the cells within `estimate_window` metres, at least
-one, and the neighbouring heading bins; circular mean of their headings), composed with
-`pending`. A window in metres, not in cells, keeps the mean a mean at fine resolutions (3 x 3
-cells of 5 cm cut the belief's tails and made it the mode); a window, not the whole box, keeps
-a second hypothesis of global mode out of it.
+Estimate: the most likely state (its cell's centre and bin's heading, `estimate: cell`), or the
+probability-weighted mean pose of the states around it (`estimate: mean`: the cells within
+`estimate_window` metres, at least one, and the neighbouring heading bins; circular mean of
+their headings), composed with `pending`. The printed state is the one holding the estimate,
+its probability that state's. A window, not every state, keeps a second hypothesis of global
+mode out of the mean; 1 m, not the 3 x 3 cells it was, keeps a belief that spread while no tag
+was in view whole (on the evaluation's edge loop the max error was 0.30 m with a 0.5 m window,
+0.22 m with 1 m).
 
-Collapse guard: a measurement whose posterior sums to 0 (or below the dtype's smallest normal
-number, which cannot be normalised) or is not finite (a wrong map, an
-impossible detection, outlier_probability 0) is skipped: the belief stays, the event is counted
-and reported through `warn`. After every measurement `belief_floor` of the mass is spread evenly
-over the grid: it keeps every state reachable again (a wrong lock can recover) and keeps float32
-values far from the slow denormal range.
+Collapse guard: a measurement whose posterior sums to 0 (or below the smallest normal number,
+which cannot be normalised) or is not finite (a wrong map, an impossible detection,
+outlier_probability 0) is skipped: the belief stays, the event is counted and reported through
+`warn`. After every measurement `belief_floor` of the mass is spread evenly over the grid: it
+keeps every state reachable again (a wrong lock can recover).
 """
 import math
 
 import numpy as np
 
-from lab4.localization.belief import Belief
+from lab4.localization.belief import MT, MX, W, Belief
 from lab4.localization.localizer import (START, START_DEG, Localizer, Residuals,  # noqa: F401
                                          ResidualSummary, Step)
-from lab4.localization.measurement_model import TINY, MeasurementModel
+from lab4.localization.measurement_model import MeasurementModel
 from lab4.localization.motion_model import MotionModel
 
 ESTIMATES = ('mean', 'cell')
-# Largest share of a measurement's posterior that the states outside the box could hold before
-# the update runs over the whole grid instead (see the module docstring).
+# Largest share of a measurement's posterior that the floor's states could hold before they are
+# scored too (see the module docstring).
 SPARSE_TOLERANCE = 1e-3
-# A measurement crops the box when the peak has grown this much since the last crop.
-CONCENTRATED = 2.0
-
-
-def _gaussian(values, centre, sigma):
-    """Unnormalised Gaussian weights, peak 1 at the value nearest `centre` even for sigma -> 0."""
-    d2 = (np.asarray(values) - centre) ** 2
-    return np.exp(-(d2 - d2.min()) / (2.0 * max(sigma, 1e-9) ** 2))
-
-
-def _support(values, cut):
-    """(first, last + 1) index of the values >= cut."""
-    above = np.flatnonzero(values >= cut)
-    return int(above[0]), int(above[-1]) + 1
+# Cells per chunk when the floor's states are scored.
+CHUNK_CELLS = 2048
+# Below the smallest normal number a posterior sum cannot be normalised (1 / it overflows).
+TINY_NORMAL = np.finfo(np.float64).tiny
 
 
 class GridFilter(Localizer):
@@ -75,14 +70,15 @@ class GridFilter(Localizer):
                  noise_angle=math.radians(10.0), drift_noise=math.radians(1.0),
                  translation_step=0.06, rotation_step=math.radians(7.0), range_noise=0.05,
                  bearing_noise=math.radians(5.0), outlier_probability=1e-3, belief_floor=1e-6,
-                 estimate='mean', estimate_window=0.2, margin=1.0, active_threshold=1e-6,
-                 active_margin=0.2, dtype=np.float32, warn=None):
+                 estimate='mean', estimate_window=1.0, margin=1.0, active_threshold=1e-6,
+                 warn=None):
         if initial_pose not in ('known', 'unknown'):
             raise ValueError('initial_pose must be known or unknown, got %r' % (initial_pose,))
         if not 0.0 <= belief_floor < 1.0:
             raise ValueError('belief_floor must be in [0, 1), got %r' % (belief_floor,))
-        for name, value in (('margin', margin), ('active_margin', active_margin),
-                            ('estimate_window', estimate_window)):
+        for name, value in (('margin', margin), ('estimate_window', estimate_window),
+                            ('initial_sigma_xy', initial_sigma_xy),
+                            ('initial_sigma_theta', initial_sigma_theta)):
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError('%s must be a finite number >= 0, got %r' % (name, value))
         if not 0.0 <= active_threshold < 1.0:
@@ -95,52 +91,27 @@ class GridFilter(Localizer):
         self.estimate_mode = estimate
         self.floor = belief_floor
         self.threshold = active_threshold
-        self.crop_cells = int(math.ceil(active_margin / grid.cell - 1e-9))
         self.window_cells = max(int(math.ceil(estimate_window / grid.cell - 1e-9)), 1)
-        self.motion = MotionModel(self.states, translation_noise, rotation_noise, noise_distance,
-                                  noise_angle, drift_noise)
+        self.motion = MotionModel(translation_noise, rotation_noise, noise_distance, noise_angle,
+                                  drift_noise)
         self.measurement_model = MeasurementModel(self.states, self.tags, range_noise,
-                                                  bearing_noise, outlier_probability, dtype=dtype)
-        self.state = self._prior(initial_sigma_xy, initial_sigma_theta, dtype)
+                                                  bearing_noise, outlier_probability)
+        if initial_pose == 'unknown':
+            self.state = self._uniform()
+        else:
+            self.state = Belief.gaussian(self.states, self.start, initial_sigma_xy,
+                                         initial_sigma_theta)
         self.counts.update(dense_updates=0, left_grid=0)
-        # The box's size after each step and the most it held, for the benchmark.
-        self.largest_box = self.state.excess.size
-        self._boxes = [0, 0]
-        self._cropped_peak = float(self.state.excess.max())
+        # The number of listed states after each step and the most the belief held, for the
+        # benchmark.
+        self.largest_belief = self.state.size
+        self._held = [0, 0]
 
-    def _prior(self, sigma_xy, sigma_theta, dtype):
-        if self.initial_pose == 'unknown':
-            return self._uniform(dtype)
-        s = self.states
-        sx, sy, st = self.start
-        px, py = _gaussian(s.xs, sx, sigma_xy), _gaussian(s.ys, sy, sigma_xy)
-        # Built over the cells where the Gaussian is not negligible (all of them when dense).
-        if self.threshold > 0:
-            (i0, i1), (j0, j1) = (_support(p, TINY) for p in (px, py))
-        else:
-            i0, i1, j0, j1 = 0, s.nx, 0, s.ny
-        prior = px[i0:i1, None] * py[None, j0:j1]
-        prior[prior < TINY] = 0.0
-        # The whole heading Gaussian in one bin, bin 0 centred on the start heading.
-        excess = (prior / prior.sum()).astype(dtype)[:, :, None]
-        belief = Belief(s, excess, (i0, j0), 0, sigma_theta ** 2, heading_offset=st)
-        belief.floor_variance = s.bin_width ** 2 / 12.0
-        if self.threshold > 0:
-            belief.crop(self.threshold, self.crop_cells)
-        else:
-            belief.expand()
-        return belief
-
-    def _uniform(self, dtype=None):
-        """Uniform over the reported area and every heading (global mode's prior: the robot
-        starts in the area): each bin's heading uniform within it."""
+    def _uniform(self):
+        """The floor alone, uniform over the reported area and every heading (global mode's
+        prior: the robot starts in the area)."""
         g = self.grid
-        dtype = dtype or self.state.excess.dtype
-        belief = Belief(self.states, np.full(g.shape, 1.0 / g.size, dtype=dtype),
-                        (self.pad, self.pad), 0, g.bin_width ** 2 / 12.0)
-        if not self.threshold > 0:
-            belief.expand()
-        return belief
+        return Belief.uniform(self.states, (self.pad, self.pad + g.nx, self.pad, self.pad + g.ny))
 
     @property
     def estimate_mode(self):
@@ -161,93 +132,143 @@ class GridFilter(Localizer):
         return self.state.dense()
 
     def _move(self, dx, dy, dtheta, distance):
+        b = self.state
+        held = b.size
+        if distance:
+            self.motion.translate(b, dx, dy)
         # Turning is applied with every flush, even a small one: the heading's spread then grows
         # while driving too, so measurements can pull a drifting heading back (docs).
-        if distance:
-            self.motion.translate(self.state, dx, dy)
-        self.motion.rotate(self.state, dtheta, distance)
-        self.state.rebin()
-        if not self.state.normalise():
+        self.motion.rotate(b, dtheta, distance)
+        b.bucket()
+        self._settle()
+        if held and not b.size:
             self.counts['left_grid'] += 1
             self.warn('the whole belief drove off the grid (margin included); starting again '
                       'from a uniform belief over the area')
             self.state = self._uniform()
-        self._settle()
+        self.state.normalise()
 
-    def _settle(self, measured=False):
-        """Crop the box to the belief's support: after a move (which grew it), and after a
-        measurement once the peak has at least doubled since the last crop (the belief has
-        concentrated: global mode's first arrays); other measurements leave the box to the next
-        move, which saves the crop's scans of the box."""
-        peak = float(self.state.excess.max())
-        if not measured or peak > CONCENTRATED * self._cropped_peak:
-            self.largest_box = max(self.largest_box, self.state.excess.size)
-            self.state.crop(self.threshold, self.crop_cells)
-            self._cropped_peak = peak
-        self._boxes[0] += self.state.excess.size
-        self._boxes[1] += 1
+    def _settle(self):
+        """Crop to the belief's support, after every step."""
+        self.largest_belief = max(self.largest_belief, self.state.size)
+        self.state.crop(self.threshold)
+        self._held[0] += self.state.size
+        self._held[1] += 1
 
     @property
-    def box_mean(self):
-        """Mean number of states in the box after a step (the work a step does)."""
-        return self._boxes[0] / max(self._boxes[1], 1)
+    def belief_mean(self):
+        """Mean number of listed states after a step (the work a step does)."""
+        return self._held[0] / max(self._held[1], 1)
 
-    def _posterior(self, seen):
-        """(unnormalised posterior over the box, its sum, the box's heading mu and tau^2 after
-        the detections)."""
-        b = self.state
-        likelihood, mu, var = self.measurement_model.update(seen, b.window, b.thetas, b.mu,
-                                                            b.var)[:3]
-        posterior = likelihood * b.probability()
-        return posterior, float(posterior.sum(dtype=np.float64)), mu, var
+    def _score(self, seen, index, fields, heading_offset):
+        """P(z | state) of the states (index, fields), whose fields take the update in place."""
+        g = self.states
+        centres = (g.xs[index[0]], g.ys[index[1]], index[2] * g.bin_width + heading_offset)
+        return self.measurement_model.update(seen, centres, fields)[0]
 
-    def _outside_is_negligible(self, seen, total):
-        """True when the states outside the box (the floor alone) cannot hold more than
-        SPARSE_TOLERANCE of the posterior: first by the crude bound floor x their number, else
-        by the measurement's own bound of its likelihood summed over the grid."""
+    def _floor_is_negligible(self, seen, total):
+        """True when the floor's states cannot hold more than SPARSE_TOLERANCE of the posterior:
+        first by the crude bound floor x their number, else by the measurement's own bound of
+        its likelihood summed over them."""
         b = self.state
         limit = SPARSE_TOLERANCE * total
-        return (b.floor * b.outside <= limit or b.floor * self.measurement_model.floor_bound(
-            seen, b.floor_variance) <= limit)
+        return (b.floor * b.floor_count <= limit
+                or b.floor * self.measurement_model.floor_bound(seen, b.window) <= limit)
+
+    def _score_floor(self, seen, best):
+        """The floor's states scored by `seen`, in chunks of cells in decreasing order of their
+        range factors' product (an upper bound of their states' likelihood), until no state of
+        the next chunk could reach `threshold` x the best posterior so far (`best`: at first the
+        listed states'). Returns (index, fields) of the states kept, their weights the
+        posterior."""
+        b = self.state
+        model = self.measurement_model
+        i0, _, j0, j1 = b.window
+        ranges = model.floor_ranges(seen, b.window)[0].ravel()
+        order = np.argsort(-ranges, kind='stable')
+        nj, nk = j1 - j0, self.states.nk
+        thetas = np.arange(nk) * self.states.bin_width + b.heading_offset
+        kept = []
+        for start in range(0, len(order), CHUNK_CELLS):
+            cells = order[start:start + CHUNK_CELLS]
+            if self.threshold > 0 and b.floor * ranges[cells[0]] < self.threshold * best:
+                break
+            i, j = cells // nj + i0, cells % nj + j0
+            posterior = b.floor * ranges[cells][:, None] * model.floor_likelihood(seen, i, j,
+                                                                                  thetas)
+            best = max(best, float(posterior.max()))
+            cell, k = np.nonzero(posterior >= self.threshold * best if self.threshold > 0
+                                 else posterior > 0)
+            index, fields = b.floor_states(i[cell], j[cell], k)
+            fields[W] = posterior[cell, k]
+            kept.append((index, fields))
+        if not kept:
+            return np.zeros((3, 0), dtype=np.int64), np.zeros((10, 0))
+        return (np.concatenate([k[0] for k in kept], axis=1),
+                np.concatenate([k[1] for k in kept], axis=1))
 
     def _update(self, stamp, seen):
         b = self.state
-        posterior, total, mu, var = self._posterior(seen)
-        tiny = np.finfo(posterior.dtype).tiny
-        expanded = not b.full and not (total > tiny and self._outside_is_negligible(seen, total))
-        if expanded:
-            b.expand()
-            posterior, total, mu, var = self._posterior(seen)
+        fields = b.fields.copy()
+        posterior = fields[W] * self._score(seen, b.index, fields, b.heading_offset)
+        fields[W] = posterior
+        total = float(posterior.sum())
+        tiny = TINY_NORMAL
+        floor = None
+        if b.floor > 0 and (not self.threshold > 0 or not (
+                total > tiny and self._floor_is_negligible(seen, total))):
+            floor = self._score_floor(seen, float(posterior.max()) if len(posterior) else 0.0)
+            total += float(floor[1][W].sum())
             self.counts['dense_updates'] += 1
-        # Below the smallest normal number 1 / total overflows the dtype (inf, then NaN belief).
         if not (math.isfinite(total) and total > tiny):
             self._collapsed(stamp, seen, total)
             self._settle()
             return False
         self.log_likelihood += (math.log(total)
                                 - len(seen) * self.measurement_model.log_normaliser())
-        posterior *= posterior.dtype.type((1.0 - self.floor) / total)
+        b.fields = fields
+        if floor is not None:
+            b.add(*floor)
+        # The update moved the means: file them again (and merge what now shares a state).
+        b.refile()
+        b.fields[W] *= (1.0 - self.floor) / total
         b.floor = self.floor / self.states.size
-        b.fields = np.stack([posterior, mu, var])
-        b.rebin()
-        self._settle(measured=not expanded)
+        b.window = (0, self.states.nx, 0, self.states.ny)
+        self._settle()
         return True
 
     def _belief_estimate(self):
-        """(pose of the most likely state, the estimate at the anchor, its probability)."""
+        """(the printed state's pose, the estimate at the anchor, the printed state's
+        probability)."""
         b, s = self.state, self.states
-        (i, j, k), probability = b.argmax()
-        p, headings, (i0, i1), (j0, j1) = b.around(i, j, k, self.window_cells)
-        # The most likely state at its mean heading; the window's centre is that state.
-        centre = (float(s.xs[i]), float(s.ys[j]), float(headings[i - i0, j - j0, 1]))
+        n = b.argmax()
+        if n is None:
+            # The floor alone (global mode before its first measurement): its first state.
+            i0, _, j0, _ = b.window
+            centre = (float(s.xs[i0]), float(s.ys[j0]), b.heading_offset)
+            return centre, centre, b.floor
+        best = b.index[:, n].tolist()
+        i, j, k = best
         if self.estimate_mode == 'cell':
-            return centre, centre, probability
-        # Probability-weighted mean pose of the window's states.
+            centre = (float(s.xs[i]), float(s.ys[j]), k * s.bin_width + b.heading_offset)
+            return centre, centre, b.probability(best)
+        # Probability-weighted mean pose of the listed states in the window around the most
+        # likely one.
+        near = b.near(best, self.window_cells)
+        index, f = (b.index, b.fields) if near is None else (b.index[:, near], b.fields[:, near])
+        p = f[W]
         total = float(p.sum())
-        x = float(np.dot(p.sum(axis=(1, 2)), s.xs[i0:i1])) / total
-        y = float(np.dot(p.sum(axis=(0, 2)), s.ys[j0:j1])) / total
-        theta = math.atan2(float((p * np.sin(headings)).sum()), float((p * np.cos(headings)).sum()))
-        return centre, (x, y, theta), probability
+        offset = np.dot(f[MX:MT], p)
+        theta = index[2] * s.bin_width + f[MT]
+        mean = ((float(np.dot(s.xs[index[0]], p)) + offset[0]) / total,
+                (float(np.dot(s.ys[index[1]], p)) + offset[1]) / total,
+                math.atan2(float(np.dot(np.sin(theta), p)), float(np.dot(np.cos(theta), p)))
+                + b.heading_offset)
+        # The printed state is the one holding the estimate.
+        state = [min(max(int(math.floor((mean[0] - s.x_min) / s.cell)), 0), s.nx - 1),
+                 min(max(int(math.floor((mean[1] - s.y_min) / s.cell)), 0), s.ny - 1),
+                 int(round((mean[2] - b.heading_offset) / s.bin_width)) % s.nk]
+        return mean, mean, b.probability(state)
 
     def belief_xy(self):
         """The belief summed over heading on the reported grid, shape (grid.nx, grid.ny)."""

@@ -1,32 +1,37 @@
-"""Measurement model: P(z | state) for AprilTag detections, over the grid's states and at poses.
+"""Measurement model: P(z | state) for AprilTag detections, at poses and over the grid's states.
 
 Model: each detection (robot frame) gives a range rho and a bearing b to a tag of known world
-position; both carry Gaussian noise (the SPEC's range and bearing model). For the state
-(cell i, j; heading theta) the expected range depends only on the cell, and the bearing matches
-when theta = beta_ij - b, beta_ij being the world direction from the cell to the tag. So
+position; both carry Gaussian noise (the SPEC's range and bearing model). For the pose
+(x, y, theta) the expected range is the distance r to the tag and the expected bearing
+beta - theta, beta being the world direction to it. So
 
-    P(z | i, j, theta) = [eps + (1 - eps) N(r_ij - rho; sigma_r)]
-                         * [eps + (1 - eps) N(theta - (beta_ij - b); sigma_b)]
+    P(z | x, y, theta) = [eps + (1 - eps) N(r - rho; sigma_r)]
+                         * [eps + (1 - eps) N(beta - theta - b; sigma_b)]
 
 with Gaussians of peak 1 (the filter normalises the posterior). eps (the outlier probability,
-for the range and the bearing each) keeps one bad detection from zeroing the belief. On the grid
-a state's heading is itself a Gaussian N(bin centre + mu, tau^2) (lab4.localization.belief): the
-bearing factor is then that Gaussian's marginal, N(...; sqrt(sigma_b^2 + tau^2)) scaled by
-sigma_b / sqrt(sigma_b^2 + tau^2), and the state's heading takes the Kalman update. r_ij and
-beta_ij depend only on the map and are computed once per tag seen; the range factors of one
-array are multiplied at (nx, ny) size and spread over the headings once.
+for the range and the bearing each) keeps one bad detection from zeroing the belief.
 
-Why not a world-position Gaussian (P_world = T + R P_robot scored against the tag): it factorises
-into fast outer products, but with one isotropic sigma it must either trust the bearing of far tags
-as much as their range (5 deg at 3 m is 26 cm) or blur the range; range and bearing keep both.
+On the grid each state is a Gaussian of its pose (lab4.localization.belief: mean and covariance
+within its cell and bin), so its factor is that Gaussian's predictive: N(innovation; S), S the
+noise plus the state's own variance of the range (bearing) at its mean, linearised there, scaled
+by sigma / sqrt(S) so that a state of no spread peaks at 1 (the particle filter's factors). The
+state's pose then takes the Kalman update with that detection (weighted by the chance r that it
+is not an outlier: the moment-matched mixture of the updated (r) and the untouched (1 - r) pose),
+range first, then bearing, at one linearisation point (the sequential form of the joint update).
+A state of the floor (uniform within its cell and bin, without a mean of its own) is scored at
+its cell's and bin's centres with that uniform spread added to the noise, each factor on its own:
+the range factors of a cell are shared by its bins, and their product bounds every one of its
+states' likelihood.
 """
 import math
 
 import numpy as np
 
-# Gaussian values below this are set to 0: float32 denormals are slow.
+from lab4.localization.belief import COVARIANCE, FULL, MEAN, MT, MX, MY, P, Q
+
+# Gaussian values below this are set to 0 at continuous poses (the particle filter's factors).
 TINY = 1e-30
-# Gaussian exponents are kept above this, for the same reason (exp(-80) = 1.8e-35 is normal).
+# Gaussian exponents are kept above this: exp(-80) = 1.8e-35 is far above the slow denormals.
 LOWEST = -80.0
 # The outlier part of the range factor is a uniform density over 0..MAX_RANGE (m): a tag farther
 # than this could not be read (lab4.bag's farthest detection is 5.2 m).
@@ -78,94 +83,154 @@ class DetectionModel(object):
 
 
 class MeasurementModel(DetectionModel):
-    """P(z | state) over the states of `grid` (the cells of a window, every heading bin), for
-    states whose heading is a Gaussian N(bin centre + mu, tau^2) (lab4.localization.belief)."""
+    """P(z | state) and the Kalman update of each state's pose, for the listed states of a
+    lab4.localization.belief.Belief over `grid`."""
 
     def __init__(self, grid, tags, range_noise=0.05, bearing_noise=math.radians(5.0),
-                 outlier_probability=1e-3, dtype=np.float32):
+                 outlier_probability=1e-3):
         DetectionModel.__init__(self, tags, range_noise, bearing_noise, outlier_probability)
         self.grid = grid
-        self.dtype = dtype
-        self._geometry = {}
+        self.closest = (0.5 * grid.cell) ** 2
 
-    def geometry(self, tag_id):
-        """(range from each cell centre to the tag, direction to it (rad)), both (nx, ny);
-        computed when the tag is first seen (a bag sees few of a map's tags)."""
-        if tag_id not in self._geometry:
-            g = self.grid
-            tx, ty = self.tags[tag_id][:2]
-            dx, dy = tx - g.xs[:, None], ty - g.ys[None, :]
-            self._geometry[tag_id] = (np.hypot(dx, dy).astype(self.dtype),
-                                      np.arctan2(dy, dx).astype(self.dtype))
-        return self._geometry[tag_id]
+    def _factor(self, fields, gradient, innovation, noise):
+        """One scalar measurement of every state: the factor eps + (1 - eps) G of each (G its
+        peak-1 Gaussian of the innovation under `noise` + the state's own variance along
+        `gradient` (3, n): the measurement's derivative in x, y, theta); the states' means and
+        covariances take the Kalman update in place, weighted by the chance r that the
+        measurement is not an outlier (the moment-matched mixture of the updated and the
+        untouched Gaussian: C - r (1 - (1 - r) z) g g^T / S, z = innovation^2 / S)."""
+        cov = fields[COVARIANCE]
+        g = (cov[FULL] * gradient).sum(axis=1)
+        inverse = gradient[0] * g[0] + gradient[1] * g[1] + gradient[2] * g[2]
+        inverse += noise
+        np.reciprocal(inverse, out=inverse)
+        z = innovation * innovation * inverse
+        gaussian = np.exp(-0.5 * z)
+        gaussian *= np.sqrt(noise * inverse) * (1.0 - self.outlier)
+        factor = gaussian + self.outlier
+        # r, the chance that the measurement is not an outlier (1 without outliers).
+        r = gaussian / factor if self.outlier else 1.0
+        inverse *= r
+        fields[MEAN] += g * (inverse * innovation)
+        # r (1 - (1 - r) z) / S
+        inverse *= 1.0 - z + r * z
+        cov -= g[P] * g[Q] * inverse
+        return factor
 
-    def floor_bound(self, detections, variance):
-        """An upper bound of the sum over every state of the grid of P(z | state) for states of
-        heading offset 0 and variance `variance` (the floor's): the range factors' product
-        summed over the cells, times the largest sum over the bins of one detection's bearing
-        factor (each factor is at most 1, so the other detections' bearing factors only lower
-        it)."""
-        ranges = None
-        for tag_id, x, y, _ in detections:
-            distance = self.geometry(tag_id)[0]
-            z = (distance - math.hypot(x, y)) / self.range_noise
-            factor = np.exp(np.maximum(-0.5 * z * z, LOWEST)) * (1.0 - self.outlier) + self.outlier
-            ranges = factor if ranges is None else ranges * factor
-        spread = math.sqrt(variance + self.bearing_noise ** 2)
-        # Sum over bins of a peak-(sigma_b / spread) Gaussian: at most one bin's worth plus the
-        # integral over the bins' spacing.
-        peak = self.bearing_noise / spread
-        bins = peak * (1.0 + math.sqrt(2.0 * math.pi) * spread / self.grid.bin_width)
-        return float(ranges.sum(dtype=np.float64)) * (
-            self.grid.nk * self.outlier + (1.0 - self.outlier) * bins)
+    def update(self, detections, centres, fields):
+        """Score the known-id detections for the states whose cell and bin centres are `centres`
+        (x, y, heading arrays) and whose weight, mean offsets and covariances are `fields`
+        (Belief.fields rows, updated in place). Returns (the product of P(z | state), or None
+        when no detection has a known id; number used; number unknown).
 
-    def update(self, detections, window, thetas, mu, var):
-        """Score the known-id detections over the cells window = (i0, i1, j0, j1) and every
-        bin (centre headings `thetas`), for states of heading offset mu and variance var (box
-        arrays). Returns (the product of P(z | state), or None when no detection has a known
-        id; the heading mu, tau^2 after the detections; number used; number unknown).
+        Every detection's range and bearing are linearised at the states' means before the
+        update and applied one after the other, each innovation less what the earlier ones
+        moved the means: the sequential form of the joint update."""
+        known = [(self.tags[d[0]][0], self.tags[d[0]][1], d[1], d[2]) for d in detections
+                 if d[0] in self.tags]
+        if not known:
+            return None, 0, len(detections)
+        x0, y0, theta0 = centres
+        known = np.array(known)
+        # From each state's mean to each tag: (detection, x y, state).
+        delta = known[:, :2, None] - np.stack([x0 + fields[MX], y0 + fields[MY]])
+        # A state within half a cell of a tag (where no robot can be) is scored as if half a
+        # cell away: its bearing's gradient stays finite.
+        square = np.maximum((delta * delta).sum(axis=1), self.closest)
+        distance = np.sqrt(square)
+        innovations = np.empty((len(known), 2, fields.shape[1]))
+        innovations[:, 0] = np.hypot(known[:, 2:3], known[:, 3:4]) - distance
+        bearing = (np.arctan2(known[:, 3:4], known[:, 2:3]) - np.arctan2(delta[:, 1], delta[:, 0])
+                   + (theta0 + fields[MT]))
+        innovations[:, 1] = bearing - np.rint(bearing * (0.5 / math.pi)) * (2.0 * math.pi)
+        # Gradients (detection, range or bearing, x y theta, state).
+        gradients = np.zeros((len(known), 2, 3, fields.shape[1]))
+        gradients[:, 0, :2] = -delta / distance[:, None]
+        gradients[:, 1, 0] = delta[:, 1] / square
+        gradients[:, 1, 1] = -delta[:, 0] / square
+        gradients[:, 1, 2] = -1.0
+        noises = (self.range_noise ** 2, self.bearing_noise ** 2)
+        prior = fields[MEAN].copy()
+        out = None
+        for d in range(len(known)):
+            for kind in (0, 1):
+                gradient = gradients[d, kind]
+                innovation = innovations[d, kind]
+                if out is not None:
+                    innovation = innovation - (gradient * (fields[MEAN] - prior)).sum(axis=0)
+                factor = self._factor(fields, gradient, innovation, noises[kind])
+                out = factor if out is None else out * factor
+        return out, len(known), len(detections) - len(known)
 
-        Per detection the bearing factor is the Gaussian of the needed heading under
-        N(mu, tau^2 + sigma_b^2), scaled so that a state of tau = 0 peaks at 1, and the heading
-        takes the Kalman update with that detection (weighted by the chance r that it is not
-        an outlier): each state's heading moves towards what the detection says. The update is
-        the moment-matched mixture of the updated (r) and the untouched (1 - r) heading."""
+    def floor_ranges(self, detections, window):
+        """The product of the range factors of the known-id `detections` for the floor's states
+        (each at its cell's centre, uniform within the cell: the cell's variance h^2 / 12 added
+        to the noise) of the cells `window` (i0, i1, j0, j1): (nx, ny), and the distances from
+        each cell to each tag (a list of (nx, ny))."""
         i0, i1, j0, j1 = window
-        t = self.dtype
-        sigma2 = t(self.bearing_noise ** 2)
-        eps, keep = t(self.outlier), t(1.0 - self.outlier)
-        turn, per_turn = t(2.0 * math.pi), t(0.5 / math.pi)
-        thetas = thetas.astype(t)
-        used = unknown = 0
-        ranges = out = None
+        g = self.grid
+        noise = self.range_noise ** 2
+        spread = noise + g.cell ** 2 / 12.0
+        out, distances = 1.0, []
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
-                unknown += 1
                 continue
-            distance, direction = (a[i0:i1, j0:j1] for a in self.geometry(tag_id))
-            z = (distance - t(math.hypot(x, y))) * t(1.0 / self.range_noise)
-            factor = np.exp(np.maximum(z * z * t(-0.5), t(LOWEST))) * keep + eps
-            # The range factors are (nx, ny): multiply them together and spread them over the
-            # headings once, after the last detection.
-            ranges = factor if ranges is None else ranges * factor
-            # Heading that sees the tag at its bearing, less each state's mean heading.
-            off = (direction - t(math.atan2(y, x)))[:, :, None] - thetas - mu
-            off -= np.rint(off * per_turn) * turn
-            inverse = t(1.0) / (var + sigma2)
-            ratio = sigma2 * inverse
-            gaussian = np.exp(np.maximum(off * off * inverse * t(-0.5), t(LOWEST)))
-            gaussian *= np.sqrt(ratio)
-            bearing = gaussian * keep + eps
-            r = gaussian * keep / bearing
-            kalman = t(1.0) - ratio
-            step = kalman * off
-            mu = mu + r * step
-            var = var - var * (r * kalman) + (r - r * r) * (step * step)
-            out = bearing if out is None else out * bearing
-            used += 1
-        if used:
-            out *= ranges[:, :, None]
-        return out, mu, var, used, unknown
+            tx, ty = self.tags[tag_id][:2]
+            distance = np.hypot(tx - g.xs[i0:i1, None], ty - g.ys[None, j0:j1])
+            z = distance - math.hypot(x, y)
+            gaussian = math.sqrt(noise / spread) * np.exp(
+                np.maximum(-0.5 * z * z / spread, LOWEST))
+            out = out * (self.outlier + (1.0 - self.outlier) * gaussian)
+            distances.append(distance)
+        return out, distances
+
+    def _bearing_spread(self, distance):
+        """The bearing factor's variance for a floor state at `distance` from the tag."""
+        g = self.grid
+        return (self.bearing_noise ** 2 + g.bin_width ** 2 / 12.0
+                + g.cell ** 2 / (12.0 * np.maximum(distance, 0.5 * g.cell) ** 2))
+
+    def floor_likelihood(self, detections, i, j, thetas):
+        """P(z | state) of the floor's states of the cells (i, j) (arrays of m cells) and every
+        bin (centre headings `thetas`): (m, nk), the range factors times the bearing factors, all
+        at the cells' and bins' centres with their uniform spread added to the noise (a state of
+        the floor has no mean of its own)."""
+        g = self.grid
+        noise = self.bearing_noise ** 2
+        keep = 1.0 - self.outlier
+        out = None
+        for tag_id, x, y, _ in detections:
+            if tag_id not in self.tags:
+                continue
+            tx, ty = self.tags[tag_id][:2]
+            dx, dy = tx - g.xs[i], ty - g.ys[j]
+            spread = self._bearing_spread(np.hypot(dx, dy))[:, None]
+            off = (np.arctan2(dy, dx) - math.atan2(y, x))[:, None] - thetas
+            off -= np.rint(off * (0.5 / math.pi)) * (2.0 * math.pi)
+            gaussian = np.sqrt(noise / spread) * np.exp(
+                np.maximum(-0.5 * off * off / spread, LOWEST))
+            factor = self.outlier + keep * gaussian
+            out = factor if out is None else out * factor
+        return out
+
+    def floor_bound(self, detections, window):
+        """An upper bound of the sum of P(z | state) over the floor's states of the cells
+        `window`: the range factors' product summed over the cells times the most the bearing
+        factors of one detection can sum to over the bins (the others' are at most 1), the
+        smallest over the detections."""
+        g = self.grid
+        noise = self.bearing_noise ** 2
+        ranges, distances = self.floor_ranges(detections, window)
+        best = math.inf
+        for distance in distances:
+            spread = self._bearing_spread(distance)
+            # Sum over the bins of a peak-(sigma_b / sqrt(S)) Gaussian: at most one bin's worth
+            # plus its integral over the bins' spacing, and at most one per bin.
+            bins = np.minimum(np.sqrt(noise / spread) * (
+                1.0 + np.sqrt(2.0 * math.pi * spread) / g.bin_width), g.nk)
+            best = min(best, float((ranges * (g.nk * self.outlier
+                                              + (1.0 - self.outlier) * bins)).sum()))
+        return best
 
 
 def to_frame(pose, detections):

@@ -111,8 +111,7 @@ def filter_arguments(params):
         range_noise=n('range_noise'), bearing_noise=rad('bearing_noise_deg'),
         outlier_probability=n('outlier_probability'), belief_floor=n('belief_floor'),
         estimate=params['estimate'], estimate_window=n('estimate_window'), margin=n('margin'),
-        active_threshold=n('active_threshold'),
-        active_margin=n('active_margin'))
+        active_threshold=n('active_threshold'))
 
 
 def choose_inputs(bag, tags, default_bag, default_tags, fallback_bag, fallback_tags):
