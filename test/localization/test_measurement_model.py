@@ -7,19 +7,7 @@ from lab4.localization.belief import COVARIANCE, FULL, MEAN, MT, MX, MY, W, Beli
 from lab4.localization.grid import Grid
 from lab4.localization.measurement_model import (MAX_RANGE, DetectionModel, MeasurementModel,
                                                  reprojection_residuals, to_frame)
-
-TAGS = {1: (3.0, 2.0, 0.3), 2: (1.0, 5.0, 0.3), 3: (6.0, 6.0, 0.3)}
-
-
-def seen_from(pose, tag_ids, tags=TAGS):
-    """Exact robot-frame detections of `tag_ids` from world `pose`."""
-    x, y, theta = pose
-    c, s = math.cos(theta), math.sin(theta)
-    out = []
-    for t in tag_ids:
-        dx, dy = tags[t][0] - x, tags[t][1] - y
-        out.append((t, c * dx + s * dy, -s * dx + c * dy, 0.0))
-    return out
+from scene import TAGS, seen_from
 
 
 @pytest.fixture(scope='module')

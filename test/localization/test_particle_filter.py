@@ -11,16 +11,7 @@ from lab4.localization.particle_filter import ParticleFilter
 from lab4.localization.settings import filter_arguments, load_defaults, make_grid
 from lab4.localization.tag_map import load_tags
 from lab4.localization.trajectory_score import TRUTH_COLUMNS, position_error, read_columns
-
-TAGS = {1: (3.0, 2.0, 0.3), 2: (1.0, 5.0, 0.3), 3: (6.0, 6.0, 0.3)}
-START = (1.65, 0.15, math.radians(90))
-
-
-def seen_from(pose, tag_ids):
-    x, y, theta = pose
-    c, s = math.cos(theta), math.sin(theta)
-    return tuple((t, c * (TAGS[t][0] - x) + s * (TAGS[t][1] - y),
-                  -s * (TAGS[t][0] - x) + c * (TAGS[t][1] - y), 0.0) for t in tag_ids)
+from scene import START, TAGS, seen_from
 
 
 @pytest.fixture(scope='module')

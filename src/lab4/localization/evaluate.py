@@ -9,7 +9,6 @@ true cell and within one cell of it. The filter parameters are config/localize.y
 they were not fitted to. With --seeds N the particle filter also runs with the seeds 0..N-1 and a
 row `particles` gives the median of each figure over them (one seed may be lucky).
 """
-import argparse
 import os
 import shutil
 import sys
@@ -19,7 +18,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from lab4.common.command_line import Parser, non_negative_int, positive_float
+from lab4.common.command_line import Parser, non_negative_int, positive_float, positive_int
 from lab4.localization import synthetic_bag
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
@@ -52,13 +51,6 @@ SEED = 12
 RESOLUTIONS = ((0.1, 36), (0.05, 72))
 PARTICLES = 2000
 
-
-def positive_int(text):
-    """argparse type: a whole number > 0."""
-    value = non_negative_int(text)
-    if not value:
-        raise argparse.ArgumentTypeError('must be a whole number > 0, not %r' % text)
-    return value
 
 Result = namedtuple('Result', 'scenario method resolution score seconds')
 
