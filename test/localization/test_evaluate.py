@@ -68,7 +68,7 @@ def test_the_suite_is_the_issue_s_list():
 @pytest.mark.parametrize('args, message', [
     (['--scenarios', 'edge,moon'], 'error: --scenarios takes some of lab4-like,edge,'),
     (['--cell', '0'], "error: argument --cell: must be a finite number > 0, not '0'"),
-    (['--heading-bins', '0'], "error: argument --heading-bins: must be a whole number > 0"),
+    (['--heading-bins', '0'], "error: argument --heading-bins: must be a whole number >= 1"),
     (['--speed', '3'], 'error: unrecognized arguments: --speed 3'),
 ])
 def test_bad_flags_are_one_line(capsys, args, message):
