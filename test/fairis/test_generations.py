@@ -103,6 +103,9 @@ def test_rosbot_camera_recognition(tmp_path):
         assert red.getSize() == [0.5, 4.5]
         assert red.getPositionOnImage()[0] == 320 and red.getSizeOnImage()[0] > 0
         assert red.getOrientation() == pytest.approx([0, 0, 1, -math.pi / 4])
+        with pytest.raises(NotImplementedError, match=r"^'camera rgb'.getImage\(\): the stand-in camera has "
+                                                      r"object recognition only \(getRecognitionObjects\), no image$"):
+            camera.getImage()
 
 
 def test_hambot_calls(tmp_path):

@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from lab4.fairis.runner import parse_noise
+from lab4.fairis.runner import default_log_name, parse_noise
 
 ROSBOT_DRIVE = '''
 from fairis_tools.my_robot import MyRobot
@@ -56,6 +56,52 @@ def test_a_controller_that_raises(fairis, tmp_path):
     assert lines[1].startswith('  File "%s", line 6, in <module>' % (tmp_path / 'ctrl.py'))   # the runner's frames cut
     assert 'in ratio' in err and lines[-1] == 'ZeroDivisionError: division by zero'
     assert summary(out).startswith('fairis: ctrl.py raised ZeroDivisionError; simulated 0.35 s, collisions 0, ')
+
+
+def test_a_syntax_error_shows_the_controller_alone(fairis, tmp_path):
+    status, out, err = fairis(controller(tmp_path, 'from controller import Robot\nrobot = Robot(\nprint(1)\n'))
+    assert status == 1
+    lines = err.splitlines()
+    assert lines[0] == '  File "%s", line 2' % (tmp_path / 'ctrl.py')     # as Python shows it: no runner frames
+    assert lines[-1].startswith('SyntaxError: ') and 'runner.py' not in err and 'runpy' not in err
+    assert summary(out).startswith('fairis: ctrl.py raised SyntaxError; ')
+
+
+def test_relative_paths_are_the_users(fairis, tmp_path, monkeypatch):
+    """--world, --worlds and --my-robot relative to where the command was typed, although the
+    controller runs in its own folder."""
+    folder = tmp_path / 'controllers' / 'drive'
+    folder.mkdir(parents=True)
+    (tmp_path / 'mine').mkdir()
+    (tmp_path / 'mine' / 'box.yaml').write_text('walls:\n  - [-1, 1, 1, 1]\n  - [1, 1, 1, -1]\n'
+                                                '  - [1, -1, -1, -1]\n  - [-1, -1, -1, 1]\n')
+    (tmp_path / 'mine' / 'my_robot.py').write_text('from fairis_lib.robot_lib.rosbot import RosBot\n'
+                                                   'class MyRobot(RosBot):\n    mine = True\n')
+    text = ('from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\nprint("mine", robot.mine)\n'
+            'robot.load_environment("elsewhere/maze7.xml")\nrobot.step(32)\n')
+    monkeypatch.chdir(tmp_path)
+    status, out, err = fairis(controller(folder, text), '--world', 'mine/box.yaml', '--worlds', 'mine',
+                              '--my-robot', 'mine/my_robot.py', '--start', 'cell:1')
+    assert (status, err) == (0, ''), err
+    assert 'mine True' in out and 'fairis: world box.yaml (2 x 2 cells, 0 landmarks), from --world %s' % (
+        tmp_path / 'mine' / 'box.yaml') in out
+
+
+def test_a_missing_my_robot_gets_a_hint(fairis, tmp_path, monkeypatch):
+    text = 'from fairis_tools.my_robot import MyRobot, turn_left\n'
+    (tmp_path / 'my_robot.py').write_text('from fairis_lib.robot_lib.hambot import HamBot as MyRobot\n')
+    monkeypatch.chdir(tmp_path.parent)
+    status, out, err = fairis(controller(tmp_path, text))
+    assert status == 1 and err.splitlines()[-1] == (
+        'fairis: the stock MyRobot has no turn_left; to use your own my_robot.py give --my-robot FILE '
+        '(there is one beside the controller: --my-robot %s)' % os.path.join(tmp_path.name, 'my_robot.py'))
+    status, out, err = fairis(controller(tmp_path, text), '--my-robot', str(tmp_path / 'my_robot.py'))
+    assert status == 1 and '--my-robot' not in err      # it was given: the ImportError alone
+
+
+def test_the_default_run_log_is_named_for_the_folder_too():
+    assert default_log_name('/pkg/examples/rosbot/lab4_task1.py') == 'rosbot_lab4_task1.csv'
+    assert default_log_name('/pkg/examples/hambot/lab4_task1.py') == 'hambot_lab4_task1.csv'
 
 
 def test_bad_input_is_one_line(fairis, tmp_path):

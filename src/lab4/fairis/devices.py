@@ -170,6 +170,12 @@ class Camera(Device):
     def getRecognitionNumberOfObjects(self):
         return len(self._robot().get_recognition_objects())
 
+    def getImage(self):
+        raise NotImplementedError("'%s'.getImage(): the stand-in camera has object recognition only "
+                                  "(getRecognitionObjects), no image" % self.name)
+
+    getImageArray = getImage
+
 
 class Compass(Device):
     """The RosBot's compass: north in the robot frame (x forward, y left), so FAIRIS's

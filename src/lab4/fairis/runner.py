@@ -25,12 +25,12 @@ from lab4.common.command_line import Parser, non_negative_int, positive_float
 from lab4.fairis import generations  # noqa: F401  (the stand-ins' classes, loaded before any run)
 from lab4.fairis.figures import saved_figures
 from lab4.fairis.generation_choice import choose_generation
-from lab4.fairis.import_hook import StandIns
+from lab4.fairis.import_hook import MY_ROBOT_MODULES, StandIns
 from lab4.fairis.session import RunAborted, RunOptions, Session, SimulationOver
 from lab4.maze.robots import ROBOTS
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
-from lab4.maze.world import MazeError, load_world
+from lab4.maze.world import MazeError, is_world_path, load_world
 
 START_SPEC = re.compile(r'^(random|cell:\d+|index:\d+)$')
 
@@ -58,11 +58,20 @@ def ros_home_path(*parts):
     return os.path.join(os.environ.get('ROS_HOME') or os.path.expanduser('~/.ros'), *parts)
 
 
+def default_log_name(controller):
+    """FOLDER_NAME.csv of a controller FOLDER/NAME.py: examples/rosbot/lab4_task1.py and
+    examples/hambot/lab4_task1.py keep a log each."""
+    folder = os.path.basename(os.path.dirname(controller))
+    return '%s_%s.csv' % (folder, os.path.splitext(os.path.basename(controller))[0])
+
+
 def controller_traceback(err, controller):
-    """The traceback of `err` from the controller's first frame on (the runner's frames cut)."""
+    """The traceback of `err` from the controller's first frame on (the runner's frames cut). With
+    no frame of the controller's it never ran (a SyntaxError in it): the error alone, file, line
+    and message, as Python shows it."""
     report = traceback.TracebackException(type(err), err, err.__traceback__)
     frames = list(report.stack)
-    first = next((k for k, f in enumerate(frames) if os.path.abspath(f.filename) == controller), 0)
+    first = next((k for k, f in enumerate(frames) if os.path.abspath(f.filename) == controller), len(frames))
     report.stack = traceback.StackSummary.from_list(frames[first:])
     return ''.join(report.format())
 
@@ -83,8 +92,21 @@ def as_webots_runs(controller):
         sys.path[:] = path
 
 
-def execute(controller):
-    """Run the controller script; (outcome words, exit status)."""
+def my_robot_hint(err, controller, cwd):
+    """A line for an import the stock MyRobot cannot serve (`from fairis_tools.my_robot import
+    Helper`): the controller wants the student's own my_robot.py, which --my-robot names."""
+    if not (isinstance(err, ImportError) and err.name in MY_ROBOT_MODULES):
+        return None
+    beside = os.path.join(os.path.dirname(controller), 'my_robot.py')
+    return ('fairis: the stock MyRobot has no %s; to use your own my_robot.py give --my-robot FILE%s'
+            % (' '.join(re.findall(r"cannot import name '([^']+)'", str(err))) or 'such name',
+               ' (there is one beside the controller: --my-robot %s)' % os.path.relpath(beside, cwd)
+               if os.path.isfile(beside) else ''))
+
+
+def execute(controller, my_robot=None, user_cwd=None):
+    """Run the controller script; (outcome words, exit status). `user_cwd`: where the command was
+    typed, for the paths a hint names."""
     try:
         runpy.run_path(controller, run_name='__main__')
         return 'returned', 0
@@ -99,6 +121,9 @@ def execute(controller):
     except BaseException as err:   # the controller's own error: its traceback, as Python shows it
         sys.stdout.flush()
         print(controller_traceback(err, controller), end='', file=sys.stderr, flush=True)
+        hint = None if my_robot else my_robot_hint(err, controller, user_cwd or os.getcwd())
+        if hint:
+            print(hint, file=sys.stderr, flush=True)
         return 'raised %s' % type(err).__name__, 1
 
 
@@ -149,12 +174,25 @@ def build_parser():
     parser.add_argument('--noise', default='default', help='noise profile (%s) or K=V,.. (lidar_sigma, encoder_slip, '
                         'compass_sigma)' % ', '.join(sorted(NOISE_PROFILES)))
     parser.add_argument('--max-time', type=positive_float, help='s of simulated time, then step returns -1')
-    parser.add_argument('--log', help='run log CSV (figures go beside it); default $ROS_HOME/lab4/fairis/NAME.csv')
+    parser.add_argument('--log', help='run log CSV (figures go beside it); default $ROS_HOME/lab4/fairis/FOLDER_NAME.csv')
     parser.add_argument('--ros', action='store_true', help='drive the simulator node (maze.launch) in lockstep')
     parser.add_argument('--rviz', action='store_true', help='with --ros: show the run in rviz')
     parser.add_argument('--rate', type=float, help='with --ros: simulated s per wall s, 0 = as fast as possible '
                         '(default 1 with --rviz, else 0)')
     return parser
+
+
+def absolute_paths(args):
+    """The files and folders of the options made absolute against the user's working directory:
+    the controller runs in its own folder (as_webots_runs), where a relative path would miss. A
+    --world that is a package world's name stays a name."""
+    for name in ('controller', 'my_robot', 'worlds'):
+        if getattr(args, name):
+            setattr(args, name, os.path.abspath(os.path.expanduser(getattr(args, name))))
+    if args.world:
+        path = os.path.expanduser(args.world)
+        if is_world_path(path) or os.path.isfile(path):
+            args.world = os.path.abspath(path)
 
 
 def check(parser, args):
@@ -186,15 +224,15 @@ def main(argv=None, ros_backend=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     check(parser, args)
-    controller = os.path.abspath(args.controller)
-    my_robot = os.path.abspath(args.my_robot) if args.my_robot else None
+    absolute_paths(args)
+    user_cwd = os.getcwd()
+    controller, my_robot = args.controller, args.my_robot
     if args.robot == 'auto':
         model, reason = choose_generation(controller, my_robot)
     else:
         model, reason = ROBOTS[args.robot], '--robot'
-    stem = os.path.splitext(os.path.basename(controller))[0]
-    log_path = os.path.abspath(args.log) if args.log else ros_home_path('lab4', 'fairis', stem + '.csv')
-    options = RunOptions(world=args.world, worlds_dir=os.path.abspath(args.worlds) if args.worlds else None,
+    log_path = os.path.abspath(args.log) if args.log else ros_home_path('lab4', 'fairis', default_log_name(controller))
+    options = RunOptions(world=args.world, worlds_dir=args.worlds,
                          start=args.start, seed=args.seed, noise=args.noise, max_time=args.max_time,
                          explicit_robot=args.robot != 'auto')
     say('fairis: %s on the %s (%s), %s' % (os.path.basename(controller), model.label, reason,
@@ -205,7 +243,7 @@ def main(argv=None, ros_backend=None):
         with Session(options, model, backend, say, log_path) as session:
             with StandIns(os.path.dirname(controller), my_robot), as_webots_runs(controller), \
                     saved_figures(os.path.splitext(log_path)[0]) as figures:
-                outcome, status = execute(controller)
+                outcome, status = execute(controller, my_robot, user_cwd)
             if session.ended:
                 outcome += ' (%s)' % session.ended
             files = ['run log %s' % log_path] if session.robot else []
