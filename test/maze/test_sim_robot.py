@@ -5,7 +5,7 @@ import pytest
 from lab4.maze.robot_api import WHEEL_RADIUS
 from lab4.maze.robots import HAMBOT
 from lab4.maze.sim_robot import SimRobot
-from lab4.maze.world import MazeError
+from lab4.maze.world import MazeError, StartPose, World, load_world
 
 
 def test_fairis_calls_drive_the_simulation():
@@ -106,3 +106,14 @@ def test_infrared_distance_sensors():
     assert rear_right == pytest.approx(front_left)
     robot.teleport_robot(0.0, 0.0, theta=0.0)     # facing east: 2.5 m of open corridor
     assert robot.get_distance_readings()[0] == 2.0
+
+
+def test_a_hambot_starts_where_its_own_disc_fits():
+    """0.115 m from the north wall's face: clear for the HamBot's 0.11 m disc, not the RosBot's 0.12 m."""
+    task1 = load_world('task1')
+    world = World(task1.walls, starts=[StartPose(0.0, 2.5 - 0.006 - 0.115, 0.0)])
+    robot = SimRobot.from_world(world, start='index:0', model=HAMBOT)
+    robot.move_to_start(0)
+    assert robot.get_pose()[1] == pytest.approx(2.5 - 0.006 - 0.115)
+    with pytest.raises(MazeError, match='disc of radius 0.12 m'):
+        SimRobot.from_world(world, start='index:0')

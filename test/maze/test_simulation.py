@@ -5,7 +5,8 @@ import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
-from lab4.maze.robots import ROSBOT
+from lab4.maze.drive import body_velocity
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
 
 LIDAR_ANGLES = ROSBOT.lidar_angles
@@ -138,6 +139,21 @@ def test_noise_parameters():
         noise_parameters('loud')
     with pytest.raises(ValueError, match='unknown noise parameter'):
         noise_parameters({'lidar_bias': 1})
+    for bad in (-0.1, float('nan'), float('inf'), 'x', None, True):
+        with pytest.raises(ValueError, match='^noise parameter lidar_sigma must be a finite number >= 0, not '):
+            noise_parameters({'lidar_sigma': bad})
+    with pytest.raises(ValueError, match=r'^noise must be a profile \(default, noisy\) or a mapping of '
+                                         r'lidar_sigma, encoder_slip, compass_sigma, not \[1, 2\]$'):
+        noise_parameters([1, 2])
+
+
+def test_a_twist_uses_the_robots_own_wheels_and_axle(task1):
+    for model in (ROSBOT, HAMBOT):
+        sim = MazeSimulation(task1, StartPose(0.0, 0.0, 0.0), model=model)
+        assert sim.set_body_velocity(0.2, -0.5) == []
+        forward, turn = body_velocity(sim.left, sim.right, model.wheel_radius, model.axle_length)
+        assert (forward, turn) == pytest.approx((0.2, -0.5))
+    assert (sim.left, sim.right) == pytest.approx(((0.2 + 0.25 * 0.184) / 0.045, (0.2 - 0.25 * 0.184) / 0.045))
 
 
 def test_every_sensor_reads_the_same_within_a_step_and_anew_after_a_teleport(task2):

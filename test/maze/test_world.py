@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, default_world,
                              is_world_path, load_fairis_xml, load_world, package_worlds,
                              parse_fairis_xml, parse_world_yaml, resolve_start)
@@ -253,6 +254,18 @@ def test_check_start_rejects_a_footprint_on_a_wall_or_a_landmark():
         check_start(world, StartPose(-2.4, 2.4, 0.0))
     with pytest.raises(MazeError, match='outside the cell grid'):
         check_start(world, StartPose(2.5, 0.0, 0.0), need_cell=True)
+
+
+def test_check_start_takes_the_robots_own_radius():
+    """The HamBot (0.11 m) may start where the RosBot (0.12 m) would touch the north wall."""
+    world = load_world('task1')
+    pose = StartPose(0.0, 2.5 - 0.006 - 0.115, 0.0)
+    assert ROBOT_RADIUS == ROSBOT.footprint_radius
+    assert check_start(world, pose, radius=HAMBOT.footprint_radius) == pose
+    with pytest.raises(MazeError, match=r'\(the robot is a disc of radius 0.12 m\)$'):
+        check_start(world, pose)
+    with pytest.raises(MazeError, match=r'\(the robot is a disc of radius 0.11 m\)$'):
+        check_start(world, StartPose(0.0, 2.5 - 0.006 - 0.105, 0.0), radius=HAMBOT.footprint_radius)
 
 
 def test_resolve_start_applies_check_start_to_every_kind_of_start():

@@ -141,7 +141,8 @@ class Session(object):
                            '--world' if self.options.world else
                            'the package default: the robot was used before any load_environment')
             try:
-                self._first_start = resolve_start(self.world, self.options.start, self.rng)
+                self._first_start = resolve_start(self.world, self.options.start, self.rng,
+                                                  radius=model.footprint_radius)
             except MazeError as err:
                 raise RunAborted(str(err))
             self.robot = self.backend(self.world_ref, self.world, model, self._first_start, self.options)
@@ -161,7 +162,7 @@ class Session(object):
         pose, self._first_start = self._first_start, None
         if pose is None:
             try:
-                pose = resolve_start(self.world, self.options.start, self.rng)
+                pose = resolve_start(self.world, self.options.start, self.rng, radius=self.model.footprint_radius)
             except MazeError as err:
                 raise RunAborted(str(err))
         return pose

@@ -10,8 +10,10 @@ import math
 import numpy as np
 
 from lab4.maze.ray_casting import landmark_circles, wall_frames
+from lab4.maze.robots import ROSBOT
 
-ROBOT_RADIUS = 0.12     # m, a disc around the ROSbot's 0.20 x 0.235 m footprint
+# m, the default generation's (the larger) disc; a HamBot's collider and start check pass its own.
+ROBOT_RADIUS = ROSBOT.footprint_radius
 _BISECTIONS = 12        # a 32 ms step is at most 3.6 cm: this stops within 0.01 mm of contact
 
 

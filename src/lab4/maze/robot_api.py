@@ -1,7 +1,8 @@
 """The FAIRIS-like robot interface every maze controller is written against.
 
-Two implementations stand behind it: an in-process one over the pure simulator (fast, for batch runs
-and unit tests) and one over the simulator node's ROS topics. Each drives one robot generation
+Two implementations stand behind it: an in-process one over the pure simulator (lab4.maze.sim_robot,
+fast, for batch runs and unit tests) and one over the simulator node's lockstep step and teleport
+services (lab4.nodes.robot). Each drives one robot generation
 (lab4.maze.robots: the RosBot unless told otherwise). The MyRobot names of the RosBot are kept
 (`set_left_motors_velocity`, ...); the full FAIRIS-Lite / Webots face of both generations, for
 controllers written for FAIRIS, is lab4.fairis, built on this interface.

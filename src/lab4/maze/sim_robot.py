@@ -32,7 +32,7 @@ class SimRobot(FairisRobot):
         .xml path) at `start` ('random' drawn from `seed`, 'cell:N' or 'index:N')."""
         if not hasattr(world, 'walls'):
             world = load_world(world)
-        pose = resolve_start(world, start, np.random.default_rng(seed))
+        pose = resolve_start(world, start, np.random.default_rng(seed), radius=model.footprint_radius)
         return cls(MazeSimulation(world, pose, seed=seed, noise=noise, max_time=max_time, model=model))
 
     def set_left_motors_velocity(self, velocity):
@@ -94,5 +94,6 @@ class SimRobot(FairisRobot):
         """To start `index` (0-based) of the world's list, or, as FAIRIS does, a random one
         (drawn from the seed)."""
         start = 'random' if index is None else 'index:%d' % index
-        pose = resolve_start(self.sim.world, start, np.random.default_rng(self.sim.seed))
+        pose = resolve_start(self.sim.world, start, np.random.default_rng(self.sim.seed),
+                             radius=self.model.footprint_radius)
         self.teleport_robot(pose.x, pose.y, theta=pose.theta)

@@ -8,16 +8,18 @@ or more than the encoders say). Sensors are read after a step: each is computed 
 step, only when read.
 
 Noise is drawn from a numpy Generator seeded by (seed, step number, sensor), so a run's noise does
-not depend on which sensors a controller happens to read: the in-process robot and the ROS node,
-which publishes every sensor every step, see the same series for the same seed and commands.
+not depend on which sensors are read: the in-process robot and the ROS node (which computes a
+sensor only for a topic's subscribers or a step reply that asks for it) see the same series for
+the same seed and commands.
 """
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
 from lab4.maze.camera import Camera
 from lab4.maze.collision import Collider
-from lab4.maze.drive import body_velocity, clamp_wheel_velocity, integrate_arc
+from lab4.maze.drive import body_velocity, clamp_wheel_velocity, integrate_arc, wheel_velocities
 from lab4.maze.ray_casting import cast_rays, cast_rays_from, frame_edges
 from lab4.maze.robot_api import TIMESTEP_MS
 from lab4.maze.robots import ROSBOT
@@ -38,17 +40,30 @@ _LIDAR, _SLIP, _COMPASS = 0, 1, 2      # noise stream ids
 
 
 def noise_parameters(noise):
-    """A full noise dict from a profile name or a dict of overrides of the 'default' profile."""
+    """A full noise dict from a profile name or a mapping of overrides of the 'default' profile,
+    each a finite number >= 0; ValueError (one line) for anything else."""
     if isinstance(noise, str):
         if noise not in NOISE_PROFILES:
             raise ValueError('unknown noise profile %r (profiles: %s)'
                              % (noise, ', '.join(sorted(NOISE_PROFILES))))
         return dict(NOISE_PROFILES[noise])
     params = dict(NOISE_PROFILES['default'])
-    unknown = set(noise or {}) - set(params)
+    if noise is None:
+        return params
+    if not isinstance(noise, Mapping):
+        raise ValueError('noise must be a profile (%s) or a mapping of %s, not %r'
+                         % (', '.join(sorted(NOISE_PROFILES)), ', '.join(params), noise))
+    unknown = set(noise) - set(params)
     if unknown:
-        raise ValueError('unknown noise parameter(s): %s' % ', '.join(sorted(unknown)))
-    params.update({k: float(v) for k, v in (noise or {}).items()})
+        raise ValueError('unknown noise parameter(s): %s (known: %s)'
+                         % (', '.join(sorted(map(str, unknown))), ', '.join(params)))
+    for name, value in noise.items():
+        try:
+            params[name] = float(value)
+        except (TypeError, ValueError):
+            params[name] = math.nan
+        if not (math.isfinite(params[name]) and params[name] >= 0.0) or isinstance(value, bool):
+            raise ValueError('noise parameter %s must be a finite number >= 0, not %r' % (name, value))
     return params
 
 
@@ -111,6 +126,12 @@ class MazeSimulation(object):
                 self.wheels[wheels], hit = clamp_wheel_velocity(velocity, self.model.max_wheel_velocity)
                 clamped += [side] if hit else []
         return clamped
+
+    def set_body_velocity(self, linear, angular):
+        """Command the wheel speeds of a body velocity (m/s forward, rad/s counter-clockwise; a
+        Twist) with this robot's wheels and axle; returns the sides that were clamped."""
+        return self.set_wheel_velocities(*wheel_velocities(linear, angular, self.model.wheel_radius,
+                                                           self.model.axle_length))
 
     def set_wheel_velocity(self, wheel, velocity):
         """Command one wheel (model.wheel_names index; rad/s); True when it was clamped."""

@@ -391,10 +391,11 @@ def load_world(name_or_path):
     return parse_world_yaml(_read(path, 'world'), name=name[:-5] if path.startswith(WORLDS_DIR) else name)
 
 
-def resolve_start(world, spec, rng, need_cell=False):
+def resolve_start(world, spec, rng, need_cell=False, radius=ROBOT_RADIUS):
     """The start pose named by `spec`: 'random' (one of the file's starts, drawn with numpy
     Generator `rng`), 'index:N' (0-based into the start list) or 'cell:N' (the listed start in
-    cell N, else that cell's centre facing north); checked by check_start."""
+    cell N, else that cell's centre facing north); checked by check_start for a robot of
+    footprint `radius` (RobotModel.footprint_radius)."""
     spec = str(spec).strip()
     kind, _, number = spec.partition(':')
     if kind == 'random' and not number:
@@ -410,11 +411,11 @@ def resolve_start(world, spec, rng, need_cell=False):
             pose = listed[0] if listed else StartPose(center[0], center[1], math.pi / 2)
     else:
         raise MazeError('start must be random, cell:N or index:N, not %r' % spec)
-    return check_start(world, pose, need_cell)
+    return check_start(world, pose, need_cell, radius)
 
 
-def check_start(world, pose, need_cell=False):
-    """`pose` when the robot can start there: its footprint (lab4.maze.collision) clear of every
+def check_start(world, pose, need_cell=False, radius=ROBOT_RADIUS):
+    """`pose` when the robot, a disc of `radius`, can start there: its footprint clear of every
     wall and landmark and, with `need_cell` (a task runs), inside a cell of the world's grid;
     else MazeError naming the start and what is wrong. Without a task a start may be anywhere,
     as in Webots."""
@@ -424,11 +425,11 @@ def check_start(world, pose, need_cell=False):
             raise MazeError('%s: start (%g, %g) is outside the cell grid (x %g..%g, y %g..%g), where '
                             'the tasks run' % (world.name, pose.x, pose.y, world.x_min, world.x_max,
                                                world.y_min, world.y_max))
-    walls, landmarks = footprint_overlaps(world, pose.x, pose.y)
+    walls, landmarks = footprint_overlaps(world, pose.x, pose.y, radius)
     if walls or landmarks:
         what = (['wall #%d (%g, %g)-(%g, %g)' % ((i + 1,) + tuple(world.walls[i][:4])) for i in walls]
                 + ['landmark #%d at (%g, %g)' % (i + 1, world.landmarks[i].x, world.landmarks[i].y)
                    for i in landmarks])
         raise MazeError('%s: start (%g, %g) overlaps %s (the robot is a disc of radius %g m)'
-                        % (world.name, pose.x, pose.y, ', '.join(what), ROBOT_RADIUS))
+                        % (world.name, pose.x, pose.y, ', '.join(what), radius))
     return pose

@@ -27,7 +27,6 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
 from std_msgs.msg import Float64, Header, UInt32
 
-from lab4.maze.drive import wheel_velocities
 from lab4.maze.robots import robot_model
 from lab4.maze.simulation import STEP_SECONDS, MazeSimulation
 from lab4.maze.world import MazeError, default_world, load_world, resolve_start
@@ -68,7 +67,7 @@ class MazeSimNode(object):
         if seed < 0:
             raise MazeError('seed must be >= 0, not %d' % seed)
         pose = resolve_start(self.world, rospy.get_param('~start', 'random'), np.random.default_rng(seed),
-                             need_cell=task != 'none')
+                             need_cell=task != 'none', radius=model.footprint_radius)
         max_time = typed_param('max_time', 0.0)
         self.sim = MazeSimulation(self.world, pose, seed=seed, noise=rospy.get_param('~noise', 'default'),
                                   max_time=max_time if max_time > 0 else None, model=model)
@@ -135,7 +134,7 @@ class MazeSimNode(object):
 
     def _on_twist(self, msg):
         with self.lock:
-            self._set(*wheel_velocities(msg.linear.x, msg.angular.z))
+            self._warn_clamped(self.sim.set_body_velocity(msg.linear.x, msg.angular.z))
 
     def _on_step(self, req):
         with self.lock:

@@ -1,8 +1,10 @@
 """The FAIRIS robot interface over the maze simulator node: the same controller code as SimRobot.
 
 Every `step()` is one call of the simulator's lockstep service (`maze_sim/step`, lab4/Step): it
-sends the wheel velocities, the node advances the requested 32 ms steps and replies with all
-sensors, which the getters then return. Nothing waits on topics, so no step can be missed.
+sends the wheel velocities, the node advances the requested 32 ms steps and replies with the
+sensors, which the getters then return: those the controller has read so far (Step.omit leaves the
+others empty; the first read of another fetches the step's state again, with every sensor).
+Nothing waits on topics, so no step can be missed.
 `teleport_robot` calls `maze_sim/teleport`. The robot generation is the node's (`maze_sim/robot`).
 The replies' arrays are read straight into numpy (the lidar's ranges would otherwise become a tuple
 of floats and then an array again, every step).
