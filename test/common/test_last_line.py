@@ -59,6 +59,18 @@ def test_error_line_comes_after_a_stopped_controllers_line(capfd):
     assert out[-1] == 'error: no start positions'
 
 
+def test_a_command_stopped_before_it_said_anything_adds_no_line(capfd):
+    # roslaunch stops the controller (SIGTERM to the wrapper, forwarded) because the simulator
+    # refused its world: the simulator's error line is the launch's last, the controller adds none.
+    import os
+    import signal
+    import threading
+    threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGTERM)).start()
+    status, waiter = run([sys.executable, '-c', 'import time; time.sleep(30)'], 999999999)
+    assert waiter is None and status != 0
+    assert capfd.readouterr().out == ''
+
+
 def test_a_command_that_cannot_be_run_is_one_error_line(monkeypatch, capsys):
     monkeypatch.setattr(sys, 'argv', ['repeat_last_line', '/nonexistent/controller'])
     with pytest.raises(SystemExit) as stop:

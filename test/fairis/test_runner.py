@@ -99,6 +99,12 @@ def test_a_missing_my_robot_gets_a_hint(fairis, tmp_path, monkeypatch):
     assert status == 1 and '--my-robot' not in err      # it was given: the ImportError alone
 
 
+def test_a_world_without_a_grid_says_so_in_the_summary(fairis, tmp_path):
+    text = 'from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\nrobot.move_to_start()\nrobot.step(320)\n'
+    status, out, err = fairis(controller(tmp_path, text), '--world', 'no_walls', '--start', 'index:0')
+    assert status == 0 and ', collisions 0, no cell grid, wall ' in summary(out)
+
+
 def test_the_default_run_log_is_named_for_the_folder_too():
     assert default_log_name('/pkg/examples/rosbot/lab4_task1.py') == 'rosbot_lab4_task1.csv'
     assert default_log_name('/pkg/examples/hambot/lab4_task1.py') == 'hambot_lab4_task1.csv'

@@ -144,6 +144,8 @@ def test_a_world_open_beyond_its_walls_gets_the_grid_the_walls_span():
     assert world.wall_string(1) == '1100' and world.wall_string(9) == '0000'
     assert world.neighbour(9, 'E') is None and world.open_neighbours(9) == [('W', 8), ('N', 6)]
     assert world.cell_at(2.0, 0.0) is None
+    assert world.open_sides() == ['east', 'south']
+    assert [load_world(name).open_sides() for name in ('task1', 'task2', 'thick_walls')] == [[], [], []]
 
 
 def test_a_wall_reaching_into_an_edge_is_a_wall_of_that_edge():

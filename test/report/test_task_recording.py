@@ -43,7 +43,9 @@ def test_parse_starts_rejects(text, message):
     (('3', None, 'random:2', 0, 'default'), "unknown task '3'"),
     (('1', 'task2', 'random:2', 0, 'default'), 'has no landmarks'),
     (('2', 'nowhere', 'random:2', 0, 'default'), "unknown world 'nowhere'"),
-    (('2', None, 'random:2', 0, 'loud'), "unknown noise profile 'loud'")])
+    (('2', None, 'random:2', 0, 'loud'), "unknown noise profile 'loud'"),
+    (('2', 'open_world', 'random:2', 0, 'default'), 'open_world: the cell grid is open to the east and south'),
+    (('1', 'no_walls', 'cell:3', 0, 'default'), '^no_walls: no walls, so there is no cell grid, which Task 1 needs$')])
 def test_plan_runs_rejects(args, message):
     with pytest.raises(MazeError, match=message):
         plan_runs(*args)

@@ -44,6 +44,7 @@ def test_batch_two_starts(tmp_path, capsys):
     (['--task', '1', '--starts', '0,3'], 'starts 1..25'),
     (['--task', '1', '--starts', 'x'], 'comma-separated'),
     (['--task', '1', '--noise', 'loud'], "unknown noise profile 'loud'"),
+    (['--task', '2', '--world', 'open_world'], 'open_world: the cell grid is open to the east and south'),
     (['--task', '1', '--seed', '-1'], "argument --seed: must be a whole number >= 0, not '-1'"),
 ])
 def test_bad_input_is_one_error_line(argv, message, capsys):

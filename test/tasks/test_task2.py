@@ -205,6 +205,14 @@ def test_maze8_with_corner_landmarks():
     assert all(e.gps_cell in e.measurement_best for e in result.entries)
 
 
+def test_a_grid_the_walls_do_not_enclose_is_refused():
+    robot = SimRobot.from_world('open_world', start='cell:5')
+    with pytest.raises(ValueError, match=r'^open_world: the cell grid is open to the east and south \(no wall '
+                                         r'along its edge there\); Task 2 explores by the walls and needs a maze '
+                                         r'they enclose$'):
+        Task2Controller(robot, robot.sim.world)
+
+
 def test_bad_settings_are_refused():
     robot = SimRobot.from_world('task2', start='cell:1')
     with pytest.raises(ValueError):

@@ -5,7 +5,9 @@ controller's closing "task finished" line would not be the launch's last line. m
 the controller through this wrapper (launch-prefix): it forwards the controller's output as it
 comes, and when the controller exits it leaves a detached helper that waits for roslaunch (the
 wrapper's parent) to exit and then prints the controller's last line again, or a line saying the
-controller failed. The wrapper itself exits with the controller's status.
+controller failed (nothing when roslaunch stopped a controller that had printed nothing yet: the
+launch ended for another node's reason, whose line comes last). The wrapper itself exits with the
+controller's status.
 
 The simulator runs under it too, with --on-failure-only: when it stops on bad input (exit status
 > 0) its `error: ...` line becomes the launch's last line; otherwise it adds nothing. That line
@@ -57,8 +59,13 @@ def run(argv, launcher_pid, on_failure_only=False):
     env = dict(os.environ, PYTHONUNBUFFERED='1')
     child = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
                              universal_newlines=True, bufsize=1)
+    stopped = []
+
+    def stop(number, _frame):
+        stopped.append(number)
+        child.send_signal(number)
     for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda number, _frame: child.send_signal(number))
+        signal.signal(sig, stop)
     seen = {'last': '', 'error': ''}
 
     def last(line):
@@ -75,6 +82,8 @@ def run(argv, launcher_pid, on_failure_only=False):
     status = child.wait()
     if on_failure_only and not status > 0:      # a clean exit, or stopped by roslaunch's signal
         return status, None
+    if stopped and not (seen['last'] or seen['error']):
+        return status, None     # stopped before it said anything: the line of what stopped the launch is the last
     waiter = subprocess.Popen([sys.executable, '-c', _WAITER, str(launcher_pid),
                                closing_line(status, seen['last'], seen['error']),
                                str(ERROR_SETTLE if on_failure_only else 0.0)], start_new_session=True)

@@ -226,7 +226,12 @@ class Session(object):
     def summary(self, outcome):
         """The run's closing line."""
         robot = self.robot
-        cells = ('cells visited %d of %d' % (len(self.cells), self.world.n_cells)) if self.world else 'no world'
+        if not self.world:
+            cells = 'no world'
+        elif self.world.has_grid:
+            cells = 'cells visited %d of %d' % (len(self.cells), self.world.n_cells)
+        else:
+            cells = 'no cell grid'
         return ('fairis: %s; simulated %.2f s, collisions %d, %s, wall %.1f s'
                 % (outcome, self.time(), robot.get_collision_count() if robot else 0, cells,
                    time.time() - self.started))

@@ -35,6 +35,7 @@ StartPose = namedtuple('StartPose', 'x y theta')               # theta: rad, CCW
 # Wall-table order, and each direction as a unit vector (x east, y north).
 DIRECTIONS = ('W', 'N', 'E', 'S')
 DIRECTION_VECTORS = {'W': (-1, 0), 'N': (0, 1), 'E': (1, 0), 'S': (0, -1)}
+SIDE_NAMES = {'W': 'west', 'N': 'north', 'E': 'east', 'S': 'south'}
 
 
 def wall_string(walls):
@@ -180,6 +181,13 @@ class World(object):
     def wall_string(self, cell):
         """'1100'-style WNES string of a cell, as in the course's wall table."""
         return wall_string(self.wall_table[cell - 1])
+
+    def open_sides(self):
+        """The sides of the grid ('west', 'north', 'east', 'south') along which a boundary edge has
+        no wall: the world is open there. Empty when walls enclose the grid (every course maze)."""
+        table = self.wall_table.reshape(self.rows, self.cols, 4)
+        boundary = {'W': table[:, 0, 0], 'N': table[0, :, 1], 'E': table[:, -1, 2], 'S': table[-1, :, 3]}
+        return [SIDE_NAMES[d] for d in DIRECTIONS if not boundary[d].all()]
 
     def require_starts(self):
         """MazeError when the world lists no start positions."""

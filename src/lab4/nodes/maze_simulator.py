@@ -101,11 +101,13 @@ class MazeSimNode(object):
         rospy.Subscriber('cell_probabilities', CellProbabilities, self.markers.set_cell_probabilities)
         self.service = rospy.Service('~step', NumpyStep, self._on_step)
         self.teleport_service = rospy.Service('~teleport', NumpyTeleport, self._on_teleport)
-        rospy.loginfo('maze simulator: %s in world %s (%s), start (%.2f, %.2f, %.0f deg) in cell %s, '
+        cell = self.world.cell_at(pose.x, pose.y)
+        rospy.loginfo('maze simulator: %s in world %s (%s), start (%.2f, %.2f, %.0f deg) %s, '
                       'seed %d, rate %s', model.label, self.world.name,
                       '%d x %d cells' % (self.world.rows, self.world.cols) if self.world.has_grid
                       else 'no cell grid: %s' % self.world.grid_problem, pose.x, pose.y,
-                      np.degrees(pose.theta), self.world.cell_at(pose.x, pose.y), seed,
+                      np.degrees(pose.theta), 'in cell %d' % cell if cell is not None
+                      else 'outside the cell grid' if self.world.has_grid else 'off any cell', seed,
                       self.rate or 'as fast as possible')
 
     # --- commands -----------------------------------------------------------------------------

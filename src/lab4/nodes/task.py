@@ -100,7 +100,8 @@ def main(node_type):
     except (MazeError, ParamError, TaskLogError) as err:
         print('error: %s' % err, file=sys.stderr)
         sys.exit(2)
-    except rospy.ROSException as err:   # no step service: the simulator stopped (its line says why) or never came
-        print('error: no simulator step service (%s)' % err, file=sys.stderr)
+    except rospy.ROSException as err:   # no step service: the simulator stopped or never came
+        if not rospy.is_shutdown():     # shut down: the simulator refused its input, its line says why
+            print('error: no simulator step service (%s)' % err, file=sys.stderr)
         sys.exit(2)
     sys.exit(node.run())

@@ -170,6 +170,7 @@ def plan_runs(task, world, starts, seed, noise):
     except ValueError as err:
         raise MazeError(str(err))
     world = load_world(world or default_world(task))
+    world.require_grid('Task %s' % task)       # before the starts, which may name cells
     starts = parse_starts(world, starts, seed)
     kind = KINDS[task]
     try:    # the controller checks the world it is given (Task 1 needs landmarks)
