@@ -298,3 +298,20 @@ def test_is_world_path_tells_files_from_package_world_names(tmp_path, monkeypatc
     assert is_world_path('maze7.xml') and is_world_path('w.yaml') and is_world_path('../x/mymaze')
     (tmp_path / 'mymaze').write_text('walls: [[0, 0, 1, 0], [0, 1, 1, 1]]\n')
     assert load_world('mymaze').n_cells == 1       # a bare name that is a file here is a path
+
+
+def test_a_landmark_inside_the_grid_blocks_the_moves_it_stands_in():
+    """A cylinder on cell 1's centre closes the cell; one on the edge of cells 3 and 4 closes the
+    drive between them only; the corner landmarks of the course mazes block nothing."""
+    world = parse_world_yaml(str({'walls': [[0, 0, 4, 0], [4, 0, 4, 1], [4, 1, 0, 1], [0, 1, 0, 0]],
+                                  'landmarks': [[0.5, 0.5, 1, [1, 0, 0]], [3.0, 0.4, 1, [0, 1, 0]]]}), name='row')
+    assert world.blocked_cells == [1]
+    assert world.open_neighbours(1) == [] and world.open_neighbours(2) == [('E', 3)]
+    assert world.open_neighbours(3) == [('W', 2)] and world.open_neighbours(4) == []
+    assert not world.has_wall(3, 'E')          # the wall table is the walls' alone
+    for name in ('task1', 'task2_landmarks', 'thick_walls'):
+        plain = load_world(name)
+        assert plain.blocked_cells == []
+        for c in range(1, plain.n_cells + 1):
+            assert plain.open_neighbours(c) == [(d, plain.neighbour(c, d)) for d in 'WNES'
+                                                if not plain.has_wall(c, d) and plain.neighbour(c, d) is not None]

@@ -158,3 +158,22 @@ def test_among_walls_that_hide_landmarks_every_cell_is_covered_without_collision
         assert settled <= 8 and len(result.entries) - settled >= 20
     else:
         assert all(e.best_cells == [e.gps_cell] for e in result.entries)
+
+
+def test_landmarks_inside_cells_are_planned_around():
+    """A 3x3 box with a cylinder in the middle of cell 5 and one on the edge between cells 8 and 9:
+    cell 5 is not enterable (and not counted), the 8-9 edge is not crossed; everything else is
+    covered without touching either."""
+    box = [Wall(-1.5, 1.5, 1.5, 1.5, 0.012), Wall(1.5, 1.5, 1.5, -1.5, 0.012),
+           Wall(1.5, -1.5, -1.5, -1.5, 0.012), Wall(-1.5, -1.5, -1.5, 1.5, 0.012)]
+    landmarks = load_world('task1').landmarks[:3]
+    landmarks = [l._replace(x=x, y=y) for l, (x, y) in zip(landmarks, [(-1.5, 1.5), (0.0, 0.0), (0.5, -1.0)])]
+    world = World(box, landmarks, name='inside')
+    assert world.blocked_cells == [5]
+    assert world.open_neighbours(8) == [('W', 7)] and world.open_neighbours(4) == [('N', 1), ('S', 7)]
+    for cell in (1, 6, 9):
+        result, report = run(world, cell)
+        assert result.finished and result.collisions == 0, report.lines[-1]
+        assert sorted(result.visited) == [1, 2, 3, 4, 6, 7, 8, 9] and result.covered_cells == 8
+        assert report.lines[-1].startswith('TASK 1 FINISHED: 8/8 cells (not counted: 5, a landmark stands '
+                                           'there), 0 collisions')

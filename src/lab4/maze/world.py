@@ -67,6 +67,7 @@ class World(object):
             self.cols = self.rows = 0
             self.x_min = self.x_max = self.y_min = self.y_max = None
         self.wall_table = self._compute_wall_table()
+        self.move_table, self.blocked_cells = self._compute_moves()
 
     @property
     def has_grid(self):
@@ -174,9 +175,9 @@ class World(object):
         return bool(self.wall_table[cell - 1, DIRECTIONS.index(direction)])
 
     def open_neighbours(self, cell):
-        """[(direction, cell)] reachable from `cell` in one move, in WNES order."""
-        return [(d, self.neighbour(cell, d)) for d in DIRECTIONS
-                if not self.has_wall(cell, d) and self.neighbour(cell, d) is not None]
+        """[(direction, cell)] reachable from `cell` in one move (move_table), in WNES order."""
+        self._check_cell(cell)
+        return [(d, self.neighbour(cell, d)) for k, d in enumerate(DIRECTIONS) if self.move_table[cell - 1, k]]
 
     def wall_string(self, cell):
         """'1100'-style WNES string of a cell, as in the course's wall table."""
@@ -235,6 +236,35 @@ class World(object):
             dist = _point_segment_distance(mid, self.wall_segments)
             table[:, d] = (dist <= tol[np.newaxis, :]).any(axis=1)
         return table
+
+
+    def _compute_moves(self):
+        """((n_cells, 4) bool WNES: the robot can drive from the cell's centre to its neighbour's,
+        [1-based cells it cannot stand in]). A move needs a neighbour, no wall on the edge and no
+        landmark cylinder within the robot's radius (plus the lattice tolerance) of the straight
+        drive; a cell whose centre is that near a landmark has no moves in or out."""
+        n, cell = self.n_cells, self.cell_size
+        if not n:
+            return np.zeros((0, 4), dtype=bool), []
+        index = np.arange(n)
+        row, col = np.divmod(index, self.cols)
+        centers = self.cell_centers()
+        moves = ~self.wall_table
+        for k, d in enumerate(DIRECTIONS):
+            dx, dy = DIRECTION_VECTORS[d]
+            moves[:, k] &= (row - dy >= 0) & (row - dy < self.rows) & (col + dx >= 0) & (col + dx < self.cols)
+        if not self.landmarks:
+            return moves, []
+        circles = np.array([(l.x, l.y, l.radius) for l in self.landmarks], dtype=float)
+        reach = circles[:, 2] + ROBOT_RADIUS + LATTICE_TOLERANCE * cell
+        blocked = (_point_segment_distance(centers, np.column_stack([circles[:, :2], circles[:, :2]]))
+                   < reach).any(axis=1)
+        for k, d in enumerate(DIRECTIONS):
+            dx, dy = DIRECTION_VECTORS[d]
+            drives = np.column_stack([centers, centers + cell * np.array([dx, dy])])
+            near = (_point_segment_distance(circles[:, :2], drives) < reach[:, np.newaxis]).any(axis=0)
+            moves[:, k] &= ~near
+        return moves, [int(c) + 1 for c in np.flatnonzero(blocked)]
 
 
 def _axis_sides(seg, half, axis):

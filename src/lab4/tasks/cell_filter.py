@@ -2,7 +2,8 @@
 
 The compass gives the heading outright, so the state is the cell alone. A move "one cell towards
 direction d" succeeds with probability p_move; otherwise the robot is still where it was. A cell with
-a wall (or the arena edge) towards d keeps all its mass: the robot cannot pass a wall. Measurements
+a wall, a landmark in the way or the arena edge towards d keeps all its mass: the robot cannot
+pass them. Measurements
 are likelihood vectors over the cells (the wall model, landmark distances, ...), multiplied in.
 """
 import numpy as np
@@ -11,15 +12,15 @@ from lab4.maze.world import DIRECTION_VECTORS, DIRECTIONS
 
 
 def move_targets(world):
-    """{direction: (n_cells,) 0-based index each cell's mass lands on after a successful move}."""
+    """{direction: (n_cells,) 0-based index each cell's mass lands on after a successful move}:
+    the neighbour where the world's move_table allows the move (no wall, no landmark in the way),
+    else the cell itself."""
     index = np.arange(world.n_cells)
     row, col = np.divmod(index, world.cols)
     targets = {}
     for k, d in enumerate(DIRECTIONS):
         dx, dy = DIRECTION_VECTORS[d]
-        r, c = row - dy, col + dx
-        can_move = (~world.wall_table[:, k]) & (r >= 0) & (r < world.rows) & (c >= 0) & (c < world.cols)
-        targets[d] = np.where(can_move, r * world.cols + c, index)
+        targets[d] = np.where(world.move_table[:, k], (row - dy) * world.cols + col + dx, index)
     return targets
 
 

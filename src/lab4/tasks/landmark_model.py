@@ -49,7 +49,7 @@ def landmark_visibility(world, lens_offset=LENS_OFFSET):
     radius = np.array([l.radius for l in world.landmarks], dtype=float).reshape(1, -1, 1)
     toward = marks - centers
     dist = np.linalg.norm(toward, axis=2, keepdims=True)
-    lens = centers + lens_offset * toward / dist
+    lens = centers + lens_offset * toward / np.maximum(dist, 1e-9)   # a landmark on a centre: no cell to see from
     surface = lens + (dist - lens_offset - radius) / (dist - lens_offset) * (marks - lens)
     shape = lens.shape[:2]
     return segments_clear(lens.reshape(-1, 2), surface.reshape(-1, 2), wall_edges(world.walls)).reshape(shape)

@@ -81,9 +81,12 @@ class Task1Result(namedtuple('Task1Result', 'entries finished reason visited cel
     def correct_entries(self):
         return sum(1 for e in self.entries if is_correct(e))
 
-    def final_line(self):
-        return 'TASK 1 %s: %d/%d cells, %d collisions, %d/%d estimates correct, %.2f s%s' % (
+    def final_line(self, blocked_cells=()):
+        """The closing line; `blocked_cells` (World.blocked_cells), a landmark fills them, are named:
+        they count as unreachable, not as uncovered."""
+        return 'TASK 1 %s: %d/%d cells%s, %d collisions, %d/%d estimates correct, %.2f s%s' % (
             'FINISHED' if self.finished else 'NOT FINISHED', len(self.visited), self.cells_total,
+            ' (not counted: %s, a landmark stands there)' % ' '.join(map(str, blocked_cells)) if blocked_cells else '',
             self.collisions, self.correct_entries, len(self.entries), self.sim_time,
             '' if self.finished else ' (%s)' % self.reason)
 
@@ -103,7 +106,7 @@ def format_entry(world, entry, landmark_names):
         'correct' if is_correct(entry) else 'WRONG'))
     lines.append('walk belief %.4f in cell %d (every entry and move so far)'
                  % (entry.belief[entry.best_cell - 1], entry.best_cell))
-    lines.append('visited %d/%d: %s' % (len(entry.visited), world.n_cells,
+    lines.append('visited %d/%d: %s' % (len(entry.visited), world.n_cells - len(world.blocked_cells),
                                          ' '.join(map(str, sorted(entry.visited)))))
     return lines
 
@@ -183,7 +186,7 @@ class Task1Controller(object):
         result = Task1Result(self.entries, finished, reason, list(self.visited), total,
                              collisions, self.robot.get_time())
         self.report.finish(result)
-        self.report.line(result.final_line())
+        self.report.line(result.final_line(self.world.blocked_cells))
         return result
 
     def _safe_direction(self, planned):

@@ -16,12 +16,15 @@ CANDIDATE_RATIO = 1e-3      # a cell whose belief is at least this share of the 
 
 
 class WalkBelief(object):
-    """Hypotheses (start cell, moves since) over the cells of `world`, uniform at the start."""
+    """Hypotheses (start cell, moves since) over the cells of `world`, uniform at the start over
+the cells the robot can stand in (not those a landmark fills)."""
 
     def __init__(self, world):
         self.n_cells = world.n_cells
         self._targets = move_targets(world)
-        self.weight = np.full(self.n_cells, 1.0 / self.n_cells)
+        standable = np.ones(self.n_cells)
+        standable[np.array(world.blocked_cells, dtype=int) - 1] = 0.0
+        self.weight = standable / standable.sum()
         self.cell = np.arange(self.n_cells)         # 0-based cell each hypothesis is in now
         self.moves = []
         self._earlier = []      # the walk before a restart
