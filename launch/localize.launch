@@ -26,7 +26,8 @@
     <rosparam command="load" file="$(find lab4)/config/localize.yaml"/>
     <param name="cell" value="$(arg cell)"/>
     <param name="heading_bins" value="$(arg heading_bins)"/>
-    <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
+    <!-- The node reads it over the rest, so a missing or bad file is one error line. -->
+    <param name="params" value="$(arg params)" type="str"/>
     <param name="bag" value="$(arg bag)"/>
     <param name="tags" value="$(arg tags)"/>
     <param name="output" value="$(arg output)"/>

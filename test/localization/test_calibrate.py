@@ -72,6 +72,11 @@ def test_a_bad_parameter_file_and_a_zero_start(tmp_path, capsys, known_noise_bag
     assert main(['--bag', known_noise_bag[0], '--tags', TAGS, '--params', str(bad)]) == 2
     assert capsys.readouterr().err.strip() == ('error: parameter file %s: unknown parameter '
                                                'bearing_noise' % bad)
+    typo = tmp_path / 'typo.yaml'
+    typo.write_text('range_noise: abc\n')
+    assert main(['--bag', known_noise_bag[0], '--tags', TAGS, '--params', str(typo)]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "error: parameter range_noise must be a finite number, got 'abc'"]
     zero = tmp_path / 'zero.yaml'
     zero.write_text('drift_noise_deg: 0.0\n')
     assert main(['--bag', known_noise_bag[0], '--tags', TAGS, '--params', str(zero)]) == 2

@@ -5,7 +5,8 @@ import pytest
 from lab4.localization.grid_filter import GridFilter
 from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
                                         load_defaults, load_params, make_grid, non_negative,
-                                        optional_number, rviz_choice)
+                                        optional_number, read_param_file, rviz_choice,
+                                        whole_number)
 
 
 def test_defaults_are_the_spec_values():
@@ -99,3 +100,39 @@ def test_bad_parameter_files(tmp_path, text, message):
         load_params(str(extra))
     with pytest.raises(SettingsError, match='cannot read parameter file'):
         load_params(str(tmp_path / 'missing.yaml'))
+
+
+def test_whole_numbers():
+    assert whole_number({}, 'wait_for_subscribers', 0) == 0
+    assert whole_number({'wait_for_subscribers': 2}, 'wait_for_subscribers', 0) == 2
+    assert whole_number({'wait_for_subscribers': 2.0}, 'wait_for_subscribers', 0) == 2
+    for value in (1.5, -1, 'one', True, None):
+        with pytest.raises(SettingsError, match='wait_for_subscribers must be a whole number'):
+            whole_number({'wait_for_subscribers': value}, 'wait_for_subscribers', 0)
+
+
+@pytest.mark.parametrize('name, value, message', [
+    ('bearing_noise_deg', -1.0, 'parameter bearing_noise_deg must be > 0, got -1'),
+    ('bearing_noise_deg', 0.0, 'parameter bearing_noise_deg must be > 0, got 0'),
+    ('rotation_noise_deg', -2.0, 'parameter rotation_noise_deg must be >= 0, got -2'),
+    ('drift_noise_deg', -2.0, 'parameter drift_noise_deg must be >= 0, got -2'),
+    ('initial_sigma_theta_deg', -5.0, 'parameter initial_sigma_theta_deg must be >= 0, got -5'),
+    ('noise_angle_deg', 0.0, 'parameter noise_angle_deg must be > 0, got 0'),
+    ('rotation_step_deg', 0.0, 'parameter rotation_step_deg must be > 0, got 0'),
+    ('translation_step', 0.0, 'parameter translation_step must be > 0, got 0'),
+])
+def test_angles_are_checked_in_degrees_under_their_own_names(name, value, message):
+    # The filter takes radians under other names: its own message would say neither.
+    with pytest.raises(SettingsError) as err:
+        filter_arguments(dict(load_defaults(), **{name: value}))
+    assert str(err.value) == message
+    assert filter_arguments(dict(load_defaults(), start_theta_deg=-90.0))['start'][2] == \
+        pytest.approx(-math.pi / 2)
+
+
+def test_a_parameter_file_alone(tmp_path):
+    path = tmp_path / 'p.yaml'
+    path.write_text('range_noise: 0.07\n')
+    assert read_param_file(str(path), load_defaults()) == {'range_noise': 0.07}
+    with pytest.raises(SettingsError, match='unknown parameter range_noise'):
+        read_param_file(str(path), {'cell': 0.1})

@@ -51,10 +51,12 @@ def node_module():
 
 
 def _run(node_module, mp, params, display=None):
-    """Run the node with private parameters `params` (launch_dir among them); its exit status."""
+    """Run the node with private parameters `params` (launch_dir among them; what the node sets
+    goes into it too); its exit status."""
     mp.setattr(rospy, 'get_param',
                lambda name, default=None: dict(params) if name == '~'
                else params.get(name.lstrip('~'), default))
+    mp.setattr(rospy, 'set_param', lambda name, value: params.__setitem__(name.lstrip('~'), value))
     mp.setattr(rospy, 'Publisher', _Publisher)
     if display is None:
         mp.delenv('DISPLAY', raising=False)
@@ -233,5 +235,52 @@ def test_resolution_parameters_set_the_grid(node_module, monkeypatch, tiny, caps
 ])
 def test_bad_or_unknown_parameters_are_one_error_line(node_module, monkeypatch, tiny, capsys,
                                                       params, message):
+    assert _run(node_module, monkeypatch, dict(tiny, **params)) == 2
+    assert capsys.readouterr().err.splitlines() == [message]
+
+
+def test_a_parameter_file_goes_over_the_rest(node_module, monkeypatch, tiny, tmp_path, capsys):
+    # localize.launch's params:= (a relative path from where roslaunch was typed): it wins over
+    # cell:= and heading_bins:=, and the parameter server shows what the run used.
+    (tmp_path / 'coarse.yaml').write_text('cell: 0.25\nheading_bins: 12\nrange_noise: 0.08\n')
+    params = dict(tiny, cell=0.1, heading_bins=36, params='coarse.yaml', launch_dir=str(tmp_path))
+    assert _run(node_module, monkeypatch, params) == 0
+    assert 'cell 0.25 m, 12 heading bins: 40 x 32 x 12' in capsys.readouterr().out
+    assert (params['cell'], params['heading_bins'], params['range_noise']) == (0.25, 12, 0.08)
+
+
+@pytest.mark.parametrize('text, message', [
+    (None, 'error: cannot read parameter file {}: No such file or directory'),
+    ('rangenoise: 0.1\n', 'error: parameter file {}: unknown parameter rangenoise'),
+    ('rate: 2\n', 'error: parameter file {}: unknown parameter rate'),
+    ('a: [\n', 'error: parameter file {} is not YAML: '),
+    ('range_noise: abc\n', "error: parameter range_noise must be a finite number, got 'abc'"),
+    ('heading_bins: 7.5\n', 'error: parameter heading_bins must be an integer, got 7.5'),
+    ('start_x: 20\n', 'error: start pose (20.000, 0.150) is outside the grid x 0..10, y 0..8 m'),
+])
+def test_a_bad_parameter_file_is_one_error_line(node_module, monkeypatch, tiny, tmp_path, capsys,
+                                                text, message):
+    path = tmp_path / 'params.yaml'
+    if text is not None:
+        path.write_text(text)
+    assert _run(node_module, monkeypatch, dict(tiny, params=str(path))) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith(message.format(path))
+
+
+@pytest.mark.parametrize('params, message', [
+    (dict(cell=0), 'error: grid cell size must be positive, got 0'),
+    (dict(cell=-1), 'error: grid cell size must be positive, got -1'),
+    (dict(heading_bins=0), 'error: heading bins must be a positive integer, got 0'),
+    (dict(heading_bins=-3), 'error: heading bins must be a positive integer, got -3'),
+    (dict(heading_bins=7.5), 'error: parameter heading_bins must be an integer, got 7.5'),
+    (dict(wait_for_subscribers=1.5),
+     'error: parameter wait_for_subscribers must be a whole number >= 0, got 1.5'),
+    (dict(progress_percent=-5), 'error: progress_percent must be >= 0 (0 = none), got -5'),
+    (dict(bearing_noise_deg=-1), 'error: parameter bearing_noise_deg must be > 0, got -1'),
+    (dict(rotation_step_deg=0), 'error: parameter rotation_step_deg must be > 0, got 0'),
+])
+def test_bad_values_are_one_error_line(node_module, monkeypatch, tiny, capsys, params, message):
+    # localize.launch cell:=0, heading_bins:=-3 and the like arrive as these values.
     assert _run(node_module, monkeypatch, dict(tiny, **params)) == 2
     assert capsys.readouterr().err.splitlines() == [message]

@@ -7,6 +7,7 @@ from lab4.common.paths import package_path
 from lab4.localization.bag_reader import BagError
 from lab4.localization.grid_filter import GridFilter
 from lab4.localization.settings import filter_arguments
+from lab4.localization.tag_map import TagMapError
 from lab4.report.bag_video import FINAL_SECONDS, TITLE_SECONDS, BagJob
 from lab4.report.record_video import main
 from lab4.report.video_file import VideoFile
@@ -41,6 +42,14 @@ def test_bag_video_frames_and_filter(tmp_path, ffmpeg):
 def test_missing_bag_is_a_bag_error(tmp_path):
     with pytest.raises(BagError, match='bag not found'):
         BagJob(str(tmp_path / 'none.bag'), TAGS, 'known', print)
+
+
+def test_a_tag_map_without_the_bag_ids_is_said_before_rendering(tmp_path):
+    course = tmp_path / 'course.csv'
+    course.write_text('tag_id, X, Y, Z (meters)\n0, 1.0, 1.0, 0.3\n1, 2.0, 1.0, 0.3\n')
+    with pytest.raises(TagMapError, match="none of the bag's tag ids 50..64, 67..69 is in the "
+                                          "tag map %s" % course):
+        BagJob(BAG, str(course), 'known', print)
 
 
 def test_default_bag_falls_back_to_the_synthetic_one(tmp_path, monkeypatch, capsys):

@@ -40,6 +40,10 @@ class BagStream(object):
         self.events = events
         self.counts = counts
 
+    def tag_ids(self):
+        """The set of tag ids detected in the bag."""
+        return {tag[0] for e in self.events if isinstance(e, TagEvent) for tag in e.tags}
+
     def summary(self):
         c = self.counts
         parts = []

@@ -26,7 +26,7 @@ from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
 from lab4.localization.grid_filter import GridFilter, Residuals
 from lab4.localization.settings import (COURSE_DATA_HINT, SettingsError, course_file,
-                                        filter_arguments, load_params, make_grid)
+                                        filter_arguments, load_params, make_grid, number)
 from lab4.localization.tag_map import TagMapError, load_tags
 
 # The fitted parameters (config/localize.yaml names) and their units.
@@ -114,7 +114,7 @@ def main(argv=None):
     say = lambda line: print(line, flush=True)
     try:
         params = load_params(args.params)
-        bad = [n for n in names if not params[n] > 0]
+        bad = [n for n in names if not number(params, n) > 0]
         if bad:
             raise SettingsError('%s must start > 0 to be fitted on a log scale, got %r'
                                 % (bad[0], params[bad[0]]))

@@ -46,6 +46,12 @@ def id_ranges(ids):
     return ', '.join(str(a) if a == b else '%d..%d' % (a, b) for a, b in runs)
 
 
+def foreign_map_line(ids, tags_path):
+    """The bag's tag `ids`, none of which is in the tag map `tags_path`, as one line."""
+    return ("none of the bag's tag ids %s is in the tag map %s: is tags:= the map of this bag?"
+            % (id_ranges(ids), tags_path))
+
+
 def problem_line(stream, counts, unknown_ids, tags_path):
     """Why a whole run could do nothing, as one line for the user (the node prints it as
     `error: ...` after the summary and exits 2), or None when it moved and measured.
@@ -66,8 +72,7 @@ def problem_line(stream, counts, unknown_ids, tags_path):
         return ('no tag detection in %s (%d %s arrays, %d of them empty): no measurement step '
                 'was possible' % (bag, c['tag_arrays'], stream.tag_topic, c['empty_tag_arrays']))
     if not counts['detections']:
-        return ("none of the bag's tag ids %s is in the tag map %s: is tags:= the map of this "
-                "bag?" % (id_ranges(unknown_ids), tags_path))
+        return foreign_map_line(unknown_ids, tags_path)
     if not counts['measurement']:
         return ('every measurement (%d) was skipped by the collapse guard: check range_noise, '
                 'bearing_noise and outlier_probability' % counts['collapsed'])

@@ -34,26 +34,33 @@ def load_defaults(path=CONFIG):
         return yaml.safe_load(f)
 
 
-def load_params(extra=None):
-    """config/localize.yaml's parameters, with those of the YAML file `extra` (e.g. what
-    `rosrun lab4 calibrate` wrote) over them, as localize.launch's params:= loads it."""
+def read_param_file(path, known):
+    """The name: value pairs of the parameter file `path` (e.g. what `rosrun lab4 calibrate`
+    wrote); SettingsError if it cannot be read, is not YAML or names a parameter not in
+    `known`."""
     import yaml
+    try:
+        with open(path) as f:
+            values = yaml.safe_load(f)
+    except OSError as err:
+        raise SettingsError('cannot read parameter file %s: %s' % (path, err.strerror))
+    except yaml.YAMLError as err:
+        raise SettingsError('parameter file %s is not YAML: %s'
+                            % (path, str(err).splitlines()[0]))
+    if not isinstance(values, dict):
+        raise SettingsError('parameter file %s holds no name: value pairs' % path)
+    unknown = sorted(set(values) - set(known), key=str)
+    if unknown:
+        raise SettingsError('parameter file %s: unknown parameter %s' % (path, unknown[0]))
+    return values
+
+
+def load_params(extra=None):
+    """config/localize.yaml's parameters, with those of the YAML file `extra` over them, as
+    localize.launch's params:= loads it."""
     params = load_defaults()
     if extra:
-        try:
-            with open(extra) as f:
-                more = yaml.safe_load(f)
-        except OSError as err:
-            raise SettingsError('cannot read parameter file %s: %s' % (extra, err.strerror))
-        except yaml.YAMLError as err:
-            raise SettingsError('parameter file %s is not YAML: %s'
-                                % (extra, str(err).splitlines()[0]))
-        if not isinstance(more, dict):
-            raise SettingsError('parameter file %s holds no name: value pairs' % extra)
-        unknown = sorted(set(more) - set(params))
-        if unknown:
-            raise SettingsError('parameter file %s: unknown parameter %s' % (extra, unknown[0]))
-        params.update(more)
+        params.update(read_param_file(extra, params))
     return params
 
 
@@ -80,6 +87,17 @@ def non_negative(params, name, default, meaning=''):
     return value
 
 
+def whole_number(params, name, default):
+    """params[name] as an int >= 0 (a float must be whole), or `default`; SettingsError
+    otherwise."""
+    value = params.get(name, default)
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise SettingsError('parameter %s must be a whole number >= 0, got %r' % (name, value))
+    return value
+
+
 def rviz_choice(params):
     """The launch file's `rviz` arg (auto, true or false) as a lower-case string."""
     value = str(params.get('rviz', 'auto')).lower()
@@ -97,14 +115,27 @@ def make_grid(params):
     return Grid(n('x_min'), n('x_max'), n('y_min'), n('y_max'), n('cell'), bins)
 
 
+def _bounded(params, name, strict):
+    """params[name] as a float that must be > 0 (`strict`) or >= 0: checked here, in the
+    parameter's own name and unit, for the parameters the filter takes in other units
+    (degrees) or checks together with another."""
+    value = number(params, name)
+    if value < 0 or (strict and value == 0):
+        raise SettingsError('parameter %s must be %s 0, got %g' % (name, '>' if strict else '>=',
+                                                                    value))
+    return value
+
+
 def filter_arguments(params):
     """GridFilter keyword arguments (SI units, radians) from `params` (degrees where named so)."""
     n = lambda name: number(params, name)
-    rad = lambda name: math.radians(n(name))
+    strict = {'translation_step', 'rotation_step_deg', 'noise_angle_deg', 'bearing_noise_deg'}
+    rad = lambda name: math.radians(_bounded(params, name, name in strict))
     return dict(
-        start=(n('start_x'), n('start_y'), rad('start_theta_deg')),
+        start=(n('start_x'), n('start_y'), math.radians(n('start_theta_deg'))),
         initial_sigma_xy=n('initial_sigma_xy'), initial_sigma_theta=rad('initial_sigma_theta_deg'),
-        translation_step=n('translation_step'), rotation_step=rad('rotation_step_deg'),
+        translation_step=_bounded(params, 'translation_step', True),
+        rotation_step=rad('rotation_step_deg'),
         translation_noise=n('translation_noise'), noise_distance=n('noise_distance'),
         rotation_noise=rad('rotation_noise_deg'), noise_angle=rad('noise_angle_deg'),
         drift_noise=rad('drift_noise_deg'),

@@ -17,8 +17,8 @@ from lab4.localization.console import COLUMNS, problem_line, step_line, summary_
 from lab4.localization.grid import GridError
 from lab4.localization.grid_filter import GridFilter, Residuals
 from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
-                                        load_defaults, make_grid, non_negative, optional_number,
-                                        rviz_choice)
+                                        load_defaults, make_grid, non_negative, read_param_file,
+                                        rviz_choice, whole_number)
 from lab4.localization.tag_map import TagMapError, load_tags
 from lab4.localization.trajectory_log import TrajectoryLog, TrajectoryLogError
 from lab4.localization.trajectory_plot import write_run_file
@@ -32,7 +32,8 @@ INPUT_ERRORS = (BagError, TagMapError, GridError, SettingsError, TrajectoryLogEr
 REQUIRED = ('bag', 'tags', 'output')
 # The node's own parameters beside config/localize.yaml's (localize.launch sets them).
 NODE_PARAMS = REQUIRED + ('initial_pose', 'rate', 'linger', 'watch_node', 'launch_dir', 'rviz',
-                          'default_bag', 'default_tags', 'fallback_bag', 'fallback_tags')
+                          'default_bag', 'default_tags', 'fallback_bag', 'fallback_tags',
+                          'params')
 # Longest wait for `wait_for_subscribers` before the run starts anyway.
 WAIT_LIMIT = 30.0
 
@@ -51,6 +52,11 @@ class GridLocalizationNode(object):
         self.pub = rospy.Publisher('estimate', PoseEstimate, queue_size=10000)
 
     def run(self):
+        try:
+            self._load_param_file()
+        except SettingsError as err:
+            print('error: %s' % err, file=sys.stderr, flush=True)
+            return 2
         p = self.params
         missing = [name for name in REQUIRED if name not in p]
         if missing:
@@ -87,8 +93,8 @@ class GridLocalizationNode(object):
             localizer = GridFilter(grid, tags, initial_pose=initial, warn=self._warn,
                                    **filter_arguments(p))
             rate = non_negative(p, 'rate', 0.0, '0 = as fast as possible')
-            progress = optional_number(p, 'progress_percent', 0.0)
-            subscribers = int(optional_number(p, 'wait_for_subscribers', 0))
+            progress = non_negative(p, 'progress_percent', 0.0, '0 = none')
+            subscribers = whole_number(p, 'wait_for_subscribers', 0)
             grace = non_negative(p, 'watch_grace', 30.0)
             rviz_choice(p)   # the launch file acts on it; a typo must not pass for "false"
             display = LocalizationDisplay(grid, tags, p)
@@ -115,6 +121,19 @@ class GridLocalizationNode(object):
         if linger and not rospy.is_shutdown():
             self._linger(watch, grace, started_monotonic)
         return 0
+
+    def _load_param_file(self):
+        """~params (localize.launch's params:=): a file of config/localize.yaml's parameters read
+        over everything else (the YAML, cell:= and heading_bins:=). The node reads it, not
+        roslaunch, so that a missing or bad file is one error line; its values are set on the
+        parameter server too, which then shows what the run uses."""
+        path = user_path(self.params.get('params'))
+        if not path:
+            return
+        values = read_param_file(path, self.defaults)
+        for name, value in values.items():
+            rospy.set_param('~' + name, value)
+        self.params.update(values)
 
     def _linger(self, watch, grace, since):
         """Keep the latched display up for rviz: while the node `watch` runs (it may take until
