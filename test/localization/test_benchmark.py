@@ -73,8 +73,16 @@ def test_benchmark_without_the_course_data_says_where_it_goes(tmp_path, capsys, 
 
 def test_benchmark_rejects_a_zero_resolution(capsys):
     data = os.path.join(PKG_DIR, 'data')
-    for flags, message in ((['--heading-bins', '0'], 'error: heading bins must be a positive'),
-                           (['--cell', '0'], 'error: grid cell size must be positive')):
-        assert main(['--bag', os.path.join(data, 'synthetic.bag'),
-                     '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags) == 2
-        assert capsys.readouterr().err.startswith(message)
+    for flags, message in (
+            (['--heading-bins', '0'], "error: argument --heading-bins: must be a whole number >= "
+                                      "1, not '0'"),
+            (['--heading-bins', '7.5'], "error: argument --heading-bins: must be a whole number "
+                                        ">= 1, not '7.5'"),
+            (['--cell', '0'], "error: argument --cell: must be a finite number > 0, not '0'"),
+            (['--cell', 'abc'], "error: argument --cell: must be a finite number > 0, not 'abc'"),
+            (['--seeds', '0'], "error: argument --seeds: must be a whole number >= 1, not '0'")):
+        with pytest.raises(SystemExit) as exit_:
+            main(['--bag', os.path.join(data, 'synthetic.bag'),
+                  '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags)
+        assert exit_.value.code == 2
+        assert capsys.readouterr().err.splitlines() == [message]

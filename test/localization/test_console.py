@@ -4,7 +4,7 @@ import pytest
 
 from lab4.localization.bag_reader import BagStream, OdomEvent, TagEvent
 from lab4.localization.console import COLUMNS, id_ranges, problem_line, step_line, summary_line
-from lab4.localization.grid_filter import ResidualSummary, Step
+from lab4.localization.localizer import ResidualSummary, Step
 
 
 def test_step_line_is_parseable():

@@ -3,7 +3,7 @@ import os
 import numpy as np
 import pytest
 
-from lab4.localization import evaluate
+from lab4.localization import evaluate, filter_runs
 from lab4.localization.bag_reader import read_bag
 from lab4.localization.evaluate import SCENARIOS, main
 from lab4.localization.settings import load_params, make_grid
@@ -40,9 +40,8 @@ def test_seeds_add_the_median_over_the_particle_filters_seeds(capsys, tmp_path):
     grid = make_grid(params)
     events = read_bag(str(tmp_path / 'edge.bag')).events
     truth = read_columns(str(tmp_path / 'edge.csv'), TRUTH_COLUMNS)
-    medians = [score(evaluate.series(evaluate.run_filter('particle', grid,
-                                                         load_tags(DEFAULT_TAGS), params,
-                                                         events, 100, seed)[0]),
+    medians = [score(evaluate.series(filter_runs.run(events, load_tags(DEFAULT_TAGS), params,
+                                                     particles=100, seed=seed).steps),
                      truth, grid).median for seed in range(3)]
     assert float(rows[1][5]) == pytest.approx(medians[0], abs=5e-4)
     assert float(rows[2][5]) == pytest.approx(float(np.median(medians)), abs=5e-4)

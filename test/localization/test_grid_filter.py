@@ -9,7 +9,8 @@ from lab4.common.pose2d import between, compose
 from lab4.localization.bag_reader import read_bag
 from lab4.localization.grid import Grid, GridError
 from lab4.localization.bag_reader import OdomEvent, TagEvent
-from lab4.localization.grid_filter import GridFilter, Residuals
+from lab4.localization.grid_filter import GridFilter
+from lab4.localization.localizer import Residuals
 from lab4.localization.settings import filter_arguments, load_defaults, make_grid
 from lab4.localization.tag_map import load_tags
 from lab4.localization.trajectory_score import TRUTH_COLUMNS, position_error, read_columns

@@ -17,18 +17,16 @@ import time
 
 import numpy as np
 
-from lab4.common.command_line import Parser, non_negative_int
+from lab4.common.command_line import Parser
+from lab4.localization import filter_runs
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
-from lab4.localization.grid_filter import GridFilter, Residuals
-from lab4.localization.particle_filter import ParticleFilter
-from lab4.localization.settings import (COURSE_DATA_HINT, SettingsError, course_file,
-                                        filter_arguments, load_params, make_grid)
+from lab4.localization.grid_filter import GridFilter
+from lab4.localization.settings import (SettingsError, add_course_inputs, course_hint,
+                                        load_params, make_grid)
 from lab4.localization.tag_map import TagMapError, load_tags
 
-FINE = (0.05, 72)
 MODES = {'known': ('known',), 'unknown': ('unknown',), 'both': ('known', 'unknown')}
-PARTICLES = 2000
 
 
 def peak_memory_mb():
@@ -39,19 +37,10 @@ def peak_memory_mb():
 def run_once(stream, tags, params, initial_pose, particles=0, seed=0):
     """Run the grid filter (or with `particles`, the particle filter of `seed`) over `stream`; a
     dict of figures."""
-    grid = make_grid(params)
-    wall, cpu = time.perf_counter(), time.process_time()
-    arguments = dict(filter_arguments(params), initial_pose=initial_pose)
-    if particles:
-        localizer = ParticleFilter(grid, tags, particles=particles, seed=seed, **arguments)
-    else:
-        localizer = GridFilter(grid, tags, **arguments)
-    residuals = Residuals(tags)
-    for step in localizer.run(stream.events):
-        residuals.add(step)
-    return dict(grid=grid, localizer=localizer, counts=localizer.counts,
-                seconds=localizer.seconds, run=time.perf_counter() - wall,
-                cpu=time.process_time() - cpu, residuals=residuals.summary(),
+    run = filter_runs.run(stream.events, tags, params, initial_pose, particles, seed)
+    localizer = run.localizer
+    return dict(localizer=localizer, counts=localizer.counts, seconds=localizer.seconds,
+                run=run.seconds, cpu=run.cpu, residuals=run.residuals.summary(),
                 memory=peak_memory_mb())
 
 
@@ -84,26 +73,14 @@ def report(figures, read_seconds, indent='  '):
 
 def main(argv=None):
     parser = Parser(prog='benchmark', description=__doc__.splitlines()[0])
-    parser.add_argument('--bag', default=course_file('lab4.bag'))
-    parser.add_argument('--tags', default=course_file('tag_groundtruth.csv'))
+    add_course_inputs(parser)
     parser.add_argument('--params', help='a parameter file over config/localize.yaml')
-    parser.add_argument('--cell', type=float, help='cell size (m); default: config and 0.05')
-    parser.add_argument('--heading-bins', type=int, help='heading bins; default: config and 72')
     parser.add_argument('--initial-pose', choices=sorted(MODES), default='both')
-    parser.add_argument('--particles', type=non_negative_int, default=PARTICLES,
-                        help='particle filter baseline size, 0 = none (default %(default)s)')
-    parser.add_argument('--seeds', type=non_negative_int, default=1,
-                        help='also the particle filter\'s medians over the seeds 0..N-1 '
-                             '(default %(default)s: seed 0 alone)')
+    filter_runs.add_arguments(parser)
     args = parser.parse_args(argv)
     try:
         defaults = load_params(args.params)
-        if args.cell is None and args.heading_bins is None:
-            resolutions = [(defaults['cell'], defaults['heading_bins']), FINE]
-        else:
-            # `is None`, not `or`: an explicit 0 is bad input for Grid to reject.
-            pick = lambda given, name: defaults[name] if given is None else given
-            resolutions = [(pick(args.cell, 'cell'), pick(args.heading_bins, 'heading_bins'))]
+        resolutions = filter_runs.resolutions(defaults, args.cell, args.heading_bins)
         tags = load_tags(args.tags)
         started = time.perf_counter()
         stream = read_bag(args.bag, defaults['odom_topic'], defaults['tag_topic'])
@@ -137,8 +114,6 @@ def main(argv=None):
                       % (args.seeds - 1, median([r['run'] for r in runs]), pm, pp, fm, fp),
                       flush=True)
     except (BagError, TagMapError, GridError, SettingsError, ValueError) as err:
-        defaulted = [name for name in ('bag', 'tags') if getattr(args, name) ==
-                     parser.get_default(name) and not os.path.exists(getattr(args, name))]
-        print('error: %s%s' % (err, COURSE_DATA_HINT if defaulted else ''), file=sys.stderr)
+        print('error: %s%s' % (err, course_hint(parser, args)), file=sys.stderr)
         return 2
     return 0

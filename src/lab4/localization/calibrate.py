@@ -24,9 +24,9 @@ import time
 from lab4.common.command_line import Parser
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
-from lab4.localization.grid_filter import GridFilter, Residuals
-from lab4.localization.settings import (COURSE_DATA_HINT, SettingsError, course_file,
-                                        filter_arguments, load_params, make_grid, number)
+from lab4.localization import filter_runs
+from lab4.localization.settings import (SettingsError, add_course_inputs, course_hint,
+                                        load_params, number)
 from lab4.localization.tag_map import TagMapError, load_tags
 
 # The fitted parameters (config/localize.yaml names) and their units.
@@ -40,11 +40,8 @@ ERRORS = (BagError, TagMapError, GridError, SettingsError, ValueError)
 def score(stream, tags, params):
     """(log-likelihood of the bag's detections, the filter's counts, its Residuals) for one run
     of the grid filter with `params`."""
-    localizer = GridFilter(make_grid(params), tags, **filter_arguments(params))
-    residuals = Residuals(tags)
-    for step in localizer.run(stream.events):
-        residuals.add(step)
-    return localizer.log_likelihood, localizer.counts, residuals
+    run = filter_runs.run(stream.events, tags, params)
+    return run.localizer.log_likelihood, run.localizer.counts, run.residuals
 
 
 def fit(evaluate, start, names, say=lambda line: None):
@@ -98,8 +95,7 @@ def write_yaml(path, params, names, header):
 
 def main(argv=None):
     parser = Parser(prog='calibrate', description=__doc__.splitlines()[0])
-    parser.add_argument('--bag', default=course_file('lab4.bag'))
-    parser.add_argument('--tags', default=course_file('tag_groundtruth.csv'))
+    add_course_inputs(parser)
     parser.add_argument('--out', default='calibrated.yaml',
                         help='parameter file to write (default: %(default)s)')
     parser.add_argument('--params', help='a parameter file over config/localize.yaml: the '
@@ -145,9 +141,7 @@ def main(argv=None):
         write_yaml(args.out, best, names, header)
         say('wrote %s (%d filter runs, %.1f s)' % (args.out, runs + 2, seconds))
     except ERRORS as err:
-        defaulted = [n for n in ('bag', 'tags') if getattr(args, n) == parser.get_default(n)
-                     and not os.path.exists(getattr(args, n))]
-        print('error: %s%s' % (err, COURSE_DATA_HINT if defaulted else ''), file=sys.stderr)
+        print('error: %s%s' % (err, course_hint(parser, args)), file=sys.stderr)
         return 2
     except OSError as err:
         print('error: cannot write %s: %s' % (args.out, err.strerror), file=sys.stderr)

@@ -13,17 +13,14 @@ import os
 import shutil
 import sys
 import tempfile
-import time
 from collections import namedtuple
 
 import numpy as np
 
-from lab4.common.command_line import Parser, non_negative_int, positive_float, positive_int
-from lab4.localization import synthetic_bag
+from lab4.common.command_line import Parser
+from lab4.localization import filter_runs, synthetic_bag
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
-from lab4.localization.grid_filter import GridFilter
-from lab4.localization.particle_filter import ParticleFilter
 from lab4.localization.settings import SettingsError, filter_arguments, load_params, make_grid
 from lab4.localization.tag_map import TagMapError, load_tags
 from lab4.localization.trajectory_score import (TRUTH_COLUMNS, Score, ScoreError,
@@ -47,9 +44,6 @@ SCENARIOS = (
     Scenario('wrong-id', "3 % of the detections carry another tag's id", ['--wrong-id', '0.03']),
 )
 SEED = 12
-# Resolutions: the assignment's default and the fine one.
-RESOLUTIONS = ((0.1, 36), (0.05, 72))
-PARTICLES = 2000
 
 
 Result = namedtuple('Result', 'scenario method resolution score seconds')
@@ -82,18 +76,6 @@ def series(steps):
     return {name: np.array(values, dtype=float) for name, values in columns.items()}
 
 
-def run_filter(kind, grid, tags, params, events, particles=PARTICLES, seed=0):
-    """(steps, wall seconds) of the grid or particle filter over `events`."""
-    started = time.perf_counter()
-    if kind == 'grid':
-        localizer = GridFilter(grid, tags, **filter_arguments(params))
-    else:
-        localizer = ParticleFilter(grid, tags, particles=particles, seed=seed,
-                                   **filter_arguments(params))
-    steps = list(localizer.run(events))
-    return steps, time.perf_counter() - started
-
-
 def median_score(scores):
     """The median of each figure over `scores` (Score tuples)."""
     return Score._make(float(np.median([getattr(s, f) for s in scores])) for f in Score._fields)
@@ -110,18 +92,19 @@ def evaluate(name, bag, truth_path, tags, params, resolutions, particles, seeds=
     for n, (cell, bins) in enumerate(resolutions):
         p = dict(params, cell=cell, heading_bins=bins)
         grid = make_grid(p)
-        steps, seconds = run_filter('grid', grid, tags, p, stream.events)
-        estimate = series(steps)
+        run = filter_runs.run(stream.events, tags, p)
+        estimate = series(run.steps)
         stamps = estimate['stamp'] if stamps is None else stamps
-        results.append(Result(name, 'grid', (cell, bins), score(estimate, truth, grid), seconds))
+        results.append(Result(name, 'grid', (cell, bins), score(estimate, truth, grid),
+                              run.seconds))
         if particles and n == 0:
-            runs = [run_filter('particle', grid, tags, p, stream.events, particles, seed)
+            runs = [filter_runs.run(stream.events, tags, p, particles=particles, seed=seed)
                     for seed in range(seeds)]
-            scores = [score(series(steps), truth, grid) for steps, _ in runs]
-            results.append(Result(name, 'particle', (cell, bins), scores[0], runs[0][1]))
+            scores = [score(series(r.steps), truth, grid) for r in runs]
+            results.append(Result(name, 'particle', (cell, bins), scores[0], runs[0].seconds))
             if seeds > 1:
                 results.append(Result(name, 'particles', (cell, bins), median_score(scores),
-                                      float(np.median([r[1] for r in runs]))))
+                                      float(np.median([r.seconds for r in runs]))))
     cell, bins = resolutions[0]
     p = dict(params, cell=cell, heading_bins=bins)
     grid = make_grid(p)
@@ -167,14 +150,7 @@ def main(argv=None):
     parser.add_argument('--params', help='a parameter file over config/localize.yaml')
     parser.add_argument('--scenarios', default=','.join(names),
                         help='comma-separated, of %(default)s')
-    parser.add_argument('--cell', type=positive_float,
-                        help='one resolution instead of the default and 5 cm / 5 deg')
-    parser.add_argument('--heading-bins', type=positive_int)
-    parser.add_argument('--particles', type=non_negative_int, default=PARTICLES,
-                        help='particle filter baseline size, 0 = none (default %(default)s)')
-    parser.add_argument('--seeds', type=positive_int, default=1,
-                        help='also the median over the particle filter seeds 0..N-1 (default '
-                             '%(default)s: seed 0 alone)')
+    filter_runs.add_arguments(parser)
     parser.add_argument('--keep', metavar='DIR', help='write the bags into DIR and keep them')
     args = parser.parse_args(argv)
     chosen = [n for n in args.scenarios.split(',') if n]
@@ -186,11 +162,7 @@ def main(argv=None):
     try:
         params = load_params(args.params)
         tags = load_tags(args.tags)
-        if args.cell is None and args.heading_bins is None:
-            resolutions = [(params['cell'], params['heading_bins'])] + [
-                r for r in RESOLUTIONS[1:] if r != (params['cell'], params['heading_bins'])]
-        else:
-            resolutions = [(args.cell or params['cell'], args.heading_bins or params['heading_bins'])]
+        resolutions = filter_runs.resolutions(params, args.cell, args.heading_bins)
         for cell, bins in resolutions:
             make_grid(dict(params, cell=cell, heading_bins=bins))
         if args.keep:

@@ -45,8 +45,7 @@ import math
 import numpy as np
 
 from lab4.localization.belief import MT, MX, W, Belief
-from lab4.localization.localizer import (START, START_DEG, Localizer, Residuals,  # noqa: F401
-                                         ResidualSummary, Step)
+from lab4.localization.localizer import START, Localizer
 from lab4.localization.measurement_model import MeasurementModel
 from lab4.localization.motion_model import MotionModel
 

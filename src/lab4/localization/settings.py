@@ -15,6 +15,20 @@ COURSE_DATA_HINT = (' (the course data: put lab4.bag and tag_groundtruth.csv in 
                     'LAB4_DATA_DIR to their folder, or pass --bag and --tags)')
 
 
+def add_course_inputs(parser):
+    """--bag and --tags, defaulting to the course data (course_file)."""
+    parser.add_argument('--bag', default=course_file('lab4.bag'))
+    parser.add_argument('--tags', default=course_file('tag_groundtruth.csv'))
+
+
+def course_hint(parser, args):
+    """COURSE_DATA_HINT when --bag or --tags was left at a default that does not exist (the
+    error is then most likely the missing course data), else ''."""
+    defaulted = [name for name in ('bag', 'tags') if getattr(args, name) ==
+                 parser.get_default(name) and not os.path.exists(getattr(args, name))]
+    return COURSE_DATA_HINT if defaulted else ''
+
+
 def course_file(name):
     """data/NAME in the package, else $LAB4_DATA_DIR/NAME, else the package path (which then
     fails with a clear error)."""

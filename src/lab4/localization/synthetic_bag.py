@@ -19,7 +19,7 @@ import numpy as np
 from lab4.common.paths import package_path
 from lab4.common.pose2d import between, compose, wrap
 from lab4.localization.grid import AREA
-from lab4.localization.grid_filter import START
+from lab4.localization.localizer import START
 from lab4.localization.tag_map import TagMapError, load_tags
 
 DATA_DIR = package_path('data')

@@ -15,7 +15,7 @@ import numpy as np
 
 from lab4.localization.bag_reader import DEFAULT_TOPICS
 from lab4.localization.grid import AREA
-from lab4.localization.grid_filter import START_DEG
+from lab4.localization.localizer import START_DEG
 from lab4.localization.trajectory_score import (ESTIMATE_COLUMNS, TRUTH_COLUMNS, ScoreError,
                                                 odometry_track, pose_at, position_error,
                                                 read_columns)

@@ -17,7 +17,7 @@ import numpy as np
 from lab4.common.pose2d import compose, wrap
 from lab4.localization.bag_reader import DEFAULT_TOPICS, BagError, OdomEvent, read_bag
 from lab4.localization.grid import AREA, Grid, GridError
-from lab4.localization.grid_filter import START_DEG
+from lab4.localization.localizer import START_DEG
 from lab4.localization.trajectory_log import HEADER
 
 ESTIMATE_COLUMNS = tuple(HEADER.split(','))

@@ -15,7 +15,8 @@ import rospy
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.console import COLUMNS, problem_line, step_line, summary_line
 from lab4.localization.grid import GridError
-from lab4.localization.grid_filter import GridFilter, Residuals
+from lab4.localization.grid_filter import GridFilter
+from lab4.localization.localizer import Residuals
 from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
                                         load_defaults, make_grid, non_negative, read_param_file,
                                         rviz_choice, whole_number)
