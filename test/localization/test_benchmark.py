@@ -86,3 +86,24 @@ def test_benchmark_rejects_a_zero_resolution(capsys):
                   '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags)
         assert exit_.value.code == 2
         assert capsys.readouterr().err.splitlines() == [message]
+
+
+def test_benchmark_repeats_print_the_median_times(capsys, monkeypatch):
+    import lab4.localization.benchmark as benchmark
+    times = iter([3.0, 1.0, 2.0])
+    real = benchmark.run_once
+
+    def run_once(*args):
+        figures = real(*args)
+        figures['run'] = next(times)
+        return figures
+
+    monkeypatch.setattr(benchmark, 'run_once', run_once)
+    data = os.path.join(PKG_DIR, 'data')
+    assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                 '--tags', os.path.join(data, 'synthetic_tags.csv'), '--cell', '0.25',
+                 '--heading-bins', '12', '--initial-pose', 'known', '--particles', '0',
+                 '--repeats', '3']) == 0
+    walls = [line for line in capsys.readouterr().out.splitlines() if 'wall' in line]
+    assert len(walls) == 1
+    assert '(filter 2.00 s, cpu ' in walls[0] and walls[0].endswith('; medians of 3 runs')

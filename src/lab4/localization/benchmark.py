@@ -8,7 +8,8 @@ detection against the estimate before its own update, the honest figure), poster
 odometry alone. Then the particle filter baseline (lab4.localization.particle_filter) on the
 same bag, with the same parameters (seed 0; --seeds N adds its medians over the seeds
 0..N-1). Without resolution flags it runs the default resolution (config/localize.yaml) and
-5 cm / 5 degrees (72 heading bins).
+5 cm / 5 degrees (72 heading bins). --repeats N runs each filter N times and prints the median
+of each time: on a shared machine one run's times are noise.
 """
 import os
 import resource
@@ -17,7 +18,7 @@ import time
 
 import numpy as np
 
-from lab4.common.command_line import Parser
+from lab4.common.command_line import Parser, positive_int
 from lab4.localization import filter_runs
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
@@ -44,16 +45,31 @@ def run_once(stream, tags, params, initial_pose, particles=0, seed=0):
                 memory=peak_memory_mb())
 
 
+def repeated(repeats, stream, tags, params, initial_pose, particles=0, seed=0):
+    """run_once `repeats` times: the figures of the first, with the median of each time (the
+    rest is the same every run: the filters are deterministic) and the `repeats`."""
+    runs = [run_once(stream, tags, params, initial_pose, particles, seed)
+            for _ in range(repeats)]
+    median = lambda values: float(np.median(values))
+    figures = dict(runs[0], repeats=repeats, memory=runs[-1]['memory'],
+                   run=median([r['run'] for r in runs]), cpu=median([r['cpu'] for r in runs]))
+    figures['seconds'] = {phase: median([r['seconds'][phase] for r in runs])
+                          for phase in ('motion', 'measurement')}
+    return figures
+
+
 def report(figures, read_seconds, indent='  '):
-    """The figures of one run as lines."""
+    """The figures of one run (or the medians of repeated ones) as lines."""
     f, c, s = figures['localizer'], figures['counts'], figures['seconds']
     total = read_seconds + figures['run']
     other = figures['run'] - s['motion'] - s['measurement']
     (fm, fp), (pm, pp), (om, op) = figures['residuals']
+    repeats = figures.get('repeats', 1)
     lines = [
         'wall %.2f s total: read %.2f, motion %.2f, measurement %.2f, other %.2f (filter %.2f s, '
-        'cpu %.2f s)' % (total, read_seconds, s['motion'], s['measurement'], other,
-                         figures['run'], figures['cpu']),
+        'cpu %.2f s)%s' % (total, read_seconds, s['motion'], s['measurement'], other,
+                           figures['run'], figures['cpu'],
+                           '; medians of %d runs' % repeats if repeats > 1 else ''),
         'steps %d (%d motion, %d measurement): %.0f steps/s'
         % (c['steps'], c['motion'], c['measurement'], c['steps'] / figures['run'])]
     if isinstance(f, GridFilter):
@@ -77,6 +93,9 @@ def main(argv=None):
     parser.add_argument('--params', help='a parameter file over config/localize.yaml')
     parser.add_argument('--initial-pose', choices=sorted(MODES), default='both')
     filter_runs.add_arguments(parser)
+    parser.add_argument('--repeats', type=positive_int, default=1,
+                        help='run each filter N times and print the median of each time '
+                             '(default %(default)s)')
     args = parser.parse_args(argv)
     try:
         defaults = load_params(args.params)
@@ -95,14 +114,14 @@ def main(argv=None):
                                params['margin']), flush=True)
             for mode in MODES[args.initial_pose]:
                 print('  %s:' % ('known start' if mode == 'known' else 'global mode'))
-                print(report(run_once(stream, tags, params, mode), read_seconds, '    '),
-                      flush=True)
+                print(report(repeated(args.repeats, stream, tags, params, mode), read_seconds,
+                             '    '), flush=True)
         if args.particles:
             print('particle filter, %d particles (seed 0), known start, same parameters:'
                   % args.particles)
             params = dict(defaults, cell=resolutions[0][0], heading_bins=resolutions[0][1])
-            print(report(run_once(stream, tags, params, 'known', args.particles), read_seconds),
-                  flush=True)
+            print(report(repeated(args.repeats, stream, tags, params, 'known', args.particles),
+                         read_seconds), flush=True)
             if args.seeds > 1:
                 runs = [run_once(stream, tags, params, 'known', args.particles, seed)
                         for seed in range(args.seeds)]
