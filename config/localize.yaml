@@ -50,9 +50,10 @@ belief_floor: 1.0e-6
 # The filter's grid reaches `margin` metres beyond the area above on every side, so belief that
 # drifts past the edge is not piled up in the edge cells (printed cells stay inside the area).
 margin: 1.0
-# Sparse belief: each step works on the states holding at least active_threshold times the
-# most likely state's probability; 0 = the dense filter (every state, every step: same result,
-# far slower).
+# Sparse belief: a uniform floor plus the states (each a Gaussian of its pose) holding at least
+# active_threshold times the most likely state's probability; a step works on those alone, and
+# scores the floor's states only when they could matter (a lost filter). 0 = the dense filter:
+# every state listed and the floor scored by every measurement (same result, far slower).
 active_threshold: 1.0e-6
 
 # Reported pose: mean (probability-weighted mean pose of the states within estimate_window

@@ -82,6 +82,26 @@ def arg_tables(text):
     return out
 
 
+def parameter_tables(text):
+    """(config file, [parameter names]) for each markdown table whose first header cell is
+    `parameter`: every backticked name in a row's first cell; the table documents the
+    config/NAME.yaml named last before it in the doc."""
+    out = []
+    last_config = None
+    lines = text.split('\n')
+    for i, line in enumerate(lines):
+        for m in re.finditer(r'config/(\w+\.yaml)', line):
+            last_config = m.group(1)
+        if re.match(r'^\|\s*parameter\s*\|', line):
+            names = []
+            for row in lines[i + 2:]:
+                if not row.startswith('|'):
+                    break
+                names += re.findall(r'`([A-Za-z]\w*)`', row.split('|')[1])
+            out.append((last_config, names))
+    return out
+
+
 def launch_args(launch_file):
     """The args a user can set: <arg> elements with a default (value= ones are internal)."""
     root = ET.parse(os.path.join(PKG_DIR, 'launch', launch_file)).getroot()
@@ -174,6 +194,9 @@ def test_parsers_find_commands_args_tables_links_and_names_in_made_up_text():
     assert commands == [('missing.launch', ['bag', 'rate']), ('localize.launch', ['speed'])]
     assert [c for s in snippets(text) for c in command_words(s, 'rosrun')] == [('no_such_script', [])]
     assert arg_tables(text) == [('localize.launch', ['colour'])]
+    params = ('In `config/localize.yaml`:\n\n| parameter | default |\n| --- | --- |\n'
+              '| `x_min`, `x_max` | 0, `10` |\n| `typo` | 1 |\n\ntext\n')
+    assert parameter_tables(params) == [('localize.yaml', ['x_min', 'x_max', 'typo'])]
     assert links(text) == ['nowhere.md#top', 'docs/images/none.png']
     assert not resolves('lab4.maze.nothing') and not resolves('lab4.maze.world.no_such_name')
     assert resolves('lab4.maze.world.check_start') and resolves('lab4.maze.world')
@@ -224,6 +247,17 @@ def test_arg_tables_list_exactly_the_launch_files_args(doc):
         assert os.path.isfile(os.path.join(PKG_DIR, 'launch', launch)), '%s: no launch/%s' % (doc_id(doc), launch)
         assert set(names) == launch_args(launch), '%s: the arg table of %s lists %s, it declares %s' % (
             doc_id(doc), launch, sorted(names), sorted(launch_args(launch)))
+
+
+@pytest.mark.parametrize('doc', DOCS, ids=doc_id)
+def test_parameter_tables_list_exactly_the_config_files_parameters(doc):
+    import yaml
+    for config, names in parameter_tables(read(doc)):
+        with open(os.path.join(PKG_DIR, 'config', config)) as f:
+            keys = set(yaml.safe_load(f))
+        assert len(names) == len(set(names)), '%s lists a parameter twice' % doc_id(doc)
+        assert set(names) == keys, '%s: %s documents %s, the file has %s that it does not' % (
+            doc_id(doc), config, sorted(set(names) - keys), sorted(keys - set(names)))
 
 
 @pytest.mark.parametrize('doc', DOCS, ids=doc_id)

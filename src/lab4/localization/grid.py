@@ -1,4 +1,4 @@
-"""The (x, y, heading) grid of the histogram filter: extent, resolution, metric <-> index.
+"""The (x, y, heading) grid of the grid filter: extent, resolution, metric <-> index.
 
 Indices are 0-based in code (belief[i, j, k], i along x, j along y, k heading) and 1-based for
 people (the SPEC's cell (17, 2, k) is index (16, 1, k-1)). Cell i is centred at

@@ -1,4 +1,5 @@
-"""The 3-D histogram (discrete Bayes) filter: grid belief, motion and measurement steps, estimate.
+"""The 3-D grid Bayes filter over (x, y, heading) states, each a Gaussian component of the belief:
+motion and measurement steps, estimate.
 
 Grids: `grid` is the reported one (the assignment's 10 x 8 m, cells 1..100 x 1..80), the filter
 runs on `states`, the same grid with `margin` metres more on every side. Belief that drifts past

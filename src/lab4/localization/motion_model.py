@@ -6,12 +6,11 @@ lab4.localization.belief), exactly; then every heading turns by dtheta, exactly 
 heading offset takes the turn). The covariance of each state's pose is carried through the
 motion (its Jacobian: a heading error of e moves the state by e R'(theta) (dx, dy)) and the
 noise is added to it: the belief's mean and covariance after a motion are exactly what the
-motion model says, not more. Belief.bucket() then files every state under the cell and bin of
-its mean (merging, moment-matched, where states meet), and splits what has grown wider than a
-cell over its neighbours. The histogram this replaced moved each axis with a 3-tap kernel whose
-variance cannot be below linear interpolation's f (1 - f) cells^2 for a fractional shift f:
-driving 2 m in 6 cm steps on 10 cm cells, that spread the belief 1.6 times as much along the
-motion as the noise does (3.9 times with lab4.bag's calibrated odometry noise).
+motion model says, not more. Belief.bucket() then splits every state grown wider than SPLIT
+steps^2 into thirds and files each under the cell and bin of its mean (merging, moment-matched,
+where states meet). Why the moments and not a histogram shifted by the motion: re-gridding a
+shifted histogram spreads it more than the noise does (lab4.localization.belief says by how
+much).
 
 What is pushed past the grid's own edge leaves the grid and is dropped (the filter renormalises);
 the filter's grid carries a margin beyond the reported area, so that only happens to belief far

@@ -1,4 +1,5 @@
-"""ROS node: the grid (histogram) filter over a lab4-style bag, read directly with rosbag.
+"""ROS node: the grid filter (lab4.localization.grid_filter) over a lab4-style bag, read directly
+with rosbag.
 
 Prints one line per step (lab4.localization.console), writes the trajectory CSV as it goes (lab4.localization.trajectory_log)
 and, when the bag is done, its run file and PNG beside it (lab4.localization.trajectory_plot); publishes
