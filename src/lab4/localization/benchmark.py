@@ -39,28 +39,32 @@ def run_once(stream, tags, params, initial_pose, particles=0, seed=0):
     """Run the grid filter (or with `particles`, the particle filter of `seed`) over `stream`; a
     dict of figures."""
     run = filter_runs.run(stream.events, tags, params, initial_pose, particles, seed)
-    localizer = run.localizer
-    return dict(localizer=localizer, counts=localizer.counts, seconds=localizer.seconds,
-                run=run.seconds, cpu=run.cpu, residuals=run.residuals.summary(),
-                memory=peak_memory_mb())
+    f = run.localizer
+    figures = dict(counts=f.counts, seconds=f.seconds, run=run.seconds, cpu=run.cpu,
+                   residuals=run.residuals.summary(), memory=peak_memory_mb())
+    if isinstance(f, GridFilter):
+        # Figures, not the filter: a filter kept alive would raise the next run's peak memory.
+        figures['states'] = (f.belief_mean, f.largest_belief, f.states.size)
+    return figures
 
 
 def repeated(repeats, stream, tags, params, initial_pose, particles=0, seed=0):
     """run_once `repeats` times: the figures of the first, with the median of each time (the
     rest is the same every run: the filters are deterministic) and the `repeats`."""
-    runs = [run_once(stream, tags, params, initial_pose, particles, seed)
-            for _ in range(repeats)]
+    times = [run_once(stream, tags, params, initial_pose, particles, seed)
+             for _ in range(repeats)]
+    first = times[0]
     median = lambda values: float(np.median(values))
-    figures = dict(runs[0], repeats=repeats, memory=runs[-1]['memory'],
-                   run=median([r['run'] for r in runs]), cpu=median([r['cpu'] for r in runs]))
-    figures['seconds'] = {phase: median([r['seconds'][phase] for r in runs])
+    figures = dict(first, repeats=repeats, memory=times[-1]['memory'],
+                   run=median([t['run'] for t in times]), cpu=median([t['cpu'] for t in times]))
+    figures['seconds'] = {phase: median([t['seconds'][phase] for t in times])
                           for phase in ('motion', 'measurement')}
     return figures
 
 
 def report(figures, read_seconds, indent='  '):
     """The figures of one run (or the medians of repeated ones) as lines."""
-    f, c, s = figures['localizer'], figures['counts'], figures['seconds']
+    c, s = figures['counts'], figures['seconds']
     total = read_seconds + figures['run']
     other = figures['run'] - s['motion'] - s['measurement']
     (fm, fp), (pm, pp), (om, op) = figures['residuals']
@@ -72,11 +76,11 @@ def report(figures, read_seconds, indent='  '):
                            '; medians of %d runs' % repeats if repeats > 1 else ''),
         'steps %d (%d motion, %d measurement): %.0f steps/s'
         % (c['steps'], c['motion'], c['measurement'], c['steps'] / figures['run'])]
-    if isinstance(f, GridFilter):
+    if 'states' in figures:
+        mean, largest, size = figures['states']
         lines.append('states held: mean %.0f, largest %d (%.4f %% and %.3f %% of the '
                      "filter's %d); %d measurements over the whole grid"
-                     % (f.belief_mean, f.largest_belief, 100.0 * f.belief_mean / f.states.size,
-                        100.0 * f.largest_belief / f.states.size, f.states.size,
+                     % (mean, largest, 100.0 * mean / size, 100.0 * largest / size, size,
                         c['dense_updates']))
     lines += [
         'peak memory %.0f MB (max RSS so far)' % figures['memory'],
