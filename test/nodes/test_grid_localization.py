@@ -284,3 +284,13 @@ def test_bad_values_are_one_error_line(node_module, monkeypatch, tiny, capsys, p
     # localize.launch cell:=0, heading_bins:=-3 and the like arrive as these values.
     assert _run(node_module, monkeypatch, dict(tiny, **params)) == 2
     assert capsys.readouterr().err.splitlines() == [message]
+
+
+def test_a_required_parameter_not_set_is_one_error_line(node_module, monkeypatch, tiny, capsys):
+    # `rosrun lab4 grid_localization` without _bag:= (localize.launch always sets it).
+    params = dict(tiny)
+    del params['bag']
+    assert _run(node_module, monkeypatch, params) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        'error: parameter ~bag not set (use roslaunch lab4 localize.launch, or rosrun lab4 '
+        'grid_localization _bag:=BAG _tags:=CSV _output:=CSV)']

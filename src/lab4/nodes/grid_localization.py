@@ -56,22 +56,11 @@ class GridLocalizationNode(object):
     def run(self):
         try:
             self._load_param_file()
+            self._check_names()
         except SettingsError as err:
             print('error: %s' % err, file=sys.stderr, flush=True)
             return 2
         p = self.params
-        missing = [name for name in REQUIRED if name not in p]
-        if missing:
-            print('error: parameter %s not set (use roslaunch lab4 localize.launch, or rosrun lab4 '
-                  'grid_localization _bag:=BAG _tags:=CSV _output:=CSV)'
-                  % ', '.join('~' + m for m in missing), file=sys.stderr, flush=True)
-            return 2
-        unknown = sorted(set(p) - set(self.defaults) - set(NODE_PARAMS))
-        if unknown:
-            # A typo in a params:= file would otherwise be ignored without a word.
-            print('error: ~%s is not a grid_localization parameter (config/localize.yaml lists '
-                  'them)' % unknown[0], file=sys.stderr, flush=True)
-            return 2
         started_monotonic = time.monotonic()
         bag, tags_path, note = choose_inputs(
             user_path(p['bag']), user_path(p['tags']), p.get('default_bag'), p.get('default_tags'),
@@ -123,6 +112,19 @@ class GridLocalizationNode(object):
         if linger and not rospy.is_shutdown():
             self._linger(watch, grace, started_monotonic)
         return 0
+
+    def _check_names(self):
+        """SettingsError for a required parameter not set or a parameter the node does not
+        know (a typo would otherwise be ignored without a word)."""
+        missing = [name for name in REQUIRED if name not in self.params]
+        if missing:
+            raise SettingsError('parameter %s not set (use roslaunch lab4 localize.launch, or '
+                                'rosrun lab4 grid_localization _bag:=BAG _tags:=CSV _output:=CSV)'
+                                % ', '.join('~' + m for m in missing))
+        unknown = sorted(set(self.params) - set(self.defaults) - set(NODE_PARAMS), key=str)
+        if unknown:
+            raise SettingsError('~%s is not a grid_localization parameter (config/localize.yaml '
+                                'lists them)' % unknown[0])
 
     def _load_param_file(self):
         """~params (localize.launch's params:=): a file of config/localize.yaml's parameters read
