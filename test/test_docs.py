@@ -61,45 +61,36 @@ def command_words(snippet, command):
     return out
 
 
-def arg_tables(text):
-    """(launch file, [arg names]) for each markdown table whose first header cell is `arg`: the
-    table documents the launch file named last before it in the doc."""
+def doc_tables(text, header, context):
+    """(context, [names]) for each markdown table whose first header cell is `header`: the
+    backticked names in its rows' first cells, and the first group of the last match of the
+    regular expression `context` before the table (what the table documents)."""
     out = []
-    last_launch = None
+    last = None
     lines = text.split('\n')
     for i, line in enumerate(lines):
-        for m in re.finditer(r'roslaunch lab4 (\S+\.launch)', line):
-            last_launch = m.group(1)
-        if re.match(r'^\|\s*arg\s*\|', line):
-            names = []
-            for row in lines[i + 2:]:
-                if not row.startswith('|'):
-                    break
-                m = re.match(r'^\|\s*`([A-Za-z]\w*)`\s*\|', row)
-                if m:
-                    names.append(m.group(1))
-            out.append((last_launch, names))
-    return out
-
-
-def parameter_tables(text):
-    """(config file, [parameter names]) for each markdown table whose first header cell is
-    `parameter`: every backticked name in a row's first cell; the table documents the
-    config/NAME.yaml named last before it in the doc."""
-    out = []
-    last_config = None
-    lines = text.split('\n')
-    for i, line in enumerate(lines):
-        for m in re.finditer(r'config/(\w+\.yaml)', line):
-            last_config = m.group(1)
-        if re.match(r'^\|\s*parameter\s*\|', line):
+        for m in re.finditer(context, line):
+            last = m.group(1)
+        if re.match(r'^\|\s*%s\s*\|' % header, line):
             names = []
             for row in lines[i + 2:]:
                 if not row.startswith('|'):
                     break
                 names += re.findall(r'`([A-Za-z]\w*)`', row.split('|')[1])
-            out.append((last_config, names))
+            out.append((last, names))
     return out
+
+
+def arg_tables(text):
+    """(launch file, [arg names]) for each table whose first header cell is `arg`: it documents
+    the launch file named last before it in the doc."""
+    return doc_tables(text, 'arg', r'roslaunch lab4 (\S+\.launch)')
+
+
+def parameter_tables(text):
+    """(config file, [parameter names]) for each table whose first header cell is `parameter`:
+    it documents the config/NAME.yaml named last before it in the doc."""
+    return doc_tables(text, 'parameter', r'config/(\w+\.yaml)')
 
 
 def launch_args(launch_file):
