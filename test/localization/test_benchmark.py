@@ -73,8 +73,37 @@ def test_benchmark_without_the_course_data_says_where_it_goes(tmp_path, capsys, 
 
 def test_benchmark_rejects_a_zero_resolution(capsys):
     data = os.path.join(PKG_DIR, 'data')
-    for flags, message in ((['--heading-bins', '0'], 'error: heading bins must be a positive'),
-                           (['--cell', '0'], 'error: grid cell size must be positive')):
-        assert main(['--bag', os.path.join(data, 'synthetic.bag'),
-                     '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags) == 2
-        assert capsys.readouterr().err.startswith(message)
+    for flags, message in (
+            (['--heading-bins', '0'], "error: argument --heading-bins: must be a whole number >= "
+                                      "1, not '0'"),
+            (['--heading-bins', '7.5'], "error: argument --heading-bins: must be a whole number "
+                                        ">= 1, not '7.5'"),
+            (['--cell', '0'], "error: argument --cell: must be a finite number > 0, not '0'"),
+            (['--cell', 'abc'], "error: argument --cell: must be a finite number > 0, not 'abc'"),
+            (['--seeds', '0'], "error: argument --seeds: must be a whole number >= 1, not '0'")):
+        with pytest.raises(SystemExit) as exit_:
+            main(['--bag', os.path.join(data, 'synthetic.bag'),
+                  '--tags', os.path.join(data, 'synthetic_tags.csv')] + flags)
+        assert exit_.value.code == 2
+        assert capsys.readouterr().err.splitlines() == [message]
+
+
+def test_benchmark_repeats_print_the_median_times(capsys, monkeypatch):
+    import lab4.localization.benchmark as benchmark
+    times = iter([3.0, 1.0, 2.0])
+    real = benchmark.run_once
+
+    def run_once(*args):
+        figures = real(*args)
+        figures['run'] = next(times)
+        return figures
+
+    monkeypatch.setattr(benchmark, 'run_once', run_once)
+    data = os.path.join(PKG_DIR, 'data')
+    assert main(['--bag', os.path.join(data, 'synthetic.bag'),
+                 '--tags', os.path.join(data, 'synthetic_tags.csv'), '--cell', '0.25',
+                 '--heading-bins', '12', '--initial-pose', 'known', '--particles', '0',
+                 '--repeats', '3']) == 0
+    walls = [line for line in capsys.readouterr().out.splitlines() if 'wall' in line]
+    assert len(walls) == 1
+    assert '(filter 2.00 s, cpu ' in walls[0] and walls[0].endswith('; medians of 3 runs')
