@@ -14,7 +14,7 @@ import rospy
 
 from lab4.localization import synthetic_bag
 from lab4.common.paths import PKG_DIR
-from lab4.localization.trajectory_plot import main as plot_main, read_run_file, run_file_path
+from lab4.localization.trajectory_plot import main as plot_main, read_run_file
 
 SYNTHETIC_BAG = os.path.join(PKG_DIR, 'data', 'synthetic.bag')
 SYNTHETIC_TAGS = os.path.join(PKG_DIR, 'data', 'synthetic_tags.csv')

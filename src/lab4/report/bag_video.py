@@ -78,7 +78,7 @@ class BagJob(object):
         fps = self.fps
         video.write(self.view.title_card(), int(round(TITLE_SECONDS * fps)))
         residuals = Residuals(self.tags)
-        done, fed = 0, 0
+        fed = 0
         total, every = len(self.frame_times), max(len(self.frame_times) // 10, 1)
         filtering = 0.0
         for k, stamp in enumerate(np.append(self.frame_times, np.inf)):
