@@ -136,7 +136,7 @@ def test_floor_scoring_and_its_bound(grid, model):
     # factors' product bounds each of their likelihoods, and floor_bound their sum.
     detections = seen_from((2.05, 2.95, math.radians(40)), [1, 2])
     window = (10, 40, 15, 45)
-    ranges, _ = model.floor_ranges(detections, window)
+    ranges = model.floor_ranges(detections, window)
     i, j = np.meshgrid(np.arange(10, 40), np.arange(15, 45), indexing='ij')
     thetas = np.arange(grid.nk) * grid.bin_width
     out = model.floor_likelihood(detections, i.ravel(), j.ravel(), thetas)

@@ -51,6 +51,8 @@ P = np.array([0, 0, 0, 1, 1, 2])
 Q = np.array([0, 1, 2, 1, 2, 2])
 FULL = np.array([[0, 1, 2], [1, 3, 4], [2, 4, 5]])
 DIAGONAL = np.array([0, 3, 5])
+# The rows of Belief.fields holding the variances of x, y and the heading.
+VARIANCES = COVARIANCE.start + DIAGONAL
 # A state is split once its variance along x or y or the heading exceeds SPLIT steps^2, a
 # step being a whole number of cells (bins) of about SPLIT_STEP (m, rad) or one cell (bin) if
 # that is larger (see above; SPLIT must exceed the 2/3 steps^2 that a split takes off).
@@ -283,7 +285,7 @@ class Belief(object):
 
     def argmax(self):
         """Position in the list of the listed state of the largest probability, or None."""
-        return int(np.argmax(self.fields[W])) if self.size else None
+        return int(self.fields[W].argmax()) if self.size else None
 
     def near(self, state, cells, bins=1):
         """Mask of the listed states within `cells` cells and `bins` bins of `state` (i, j, k),
@@ -291,12 +293,12 @@ class Belief(object):
         index = self.index
         if index.shape[1] == 1:
             return None
-        span = np.ptp(index, axis=1)
+        span = (index.max(axis=1) - index.min(axis=1)).tolist()
         if span[0] <= cells and span[1] <= cells and span[2] <= bins:
             return None
         nk = self.grid.nk
         turn = (index[2] - (state[2] - nk // 2)) % nk - nk // 2
-        return (np.abs(index[:2] - np.reshape(state[:2], (2, 1))) <= cells).all(axis=0) & (
+        return (np.abs(index[:2] - np.array(state[:2])[:, None]) <= cells).all(axis=0) & (
             np.abs(turn) <= bins)
 
     def _shares(self, offsets, axes):
@@ -304,7 +306,7 @@ class Belief(object):
         from its own, (axes, m, n) or broadcastable to it) along the first `axes` of x, y and
         the heading: (axes, m, n), axis by axis."""
         f = self.fields
-        spread = np.sqrt(f[COVARIANCE][DIAGONAL[:axes]])[:, None, :] + 1e-15
+        spread = np.sqrt(f[VARIANCES[:axes]])[:, None, :] + 1e-15
         centre = offsets * self._spacing[:axes] - f[MEAN][:axes, None, :]
         edges = ndtr((centre + self._edges[:, :axes]) / spread)
         return edges[0] - edges[1]
@@ -313,7 +315,7 @@ class Belief(object):
         """The probability of `state` (i, j, k): the listed states' Gaussians integrated over
         its cell and bin (axis by axis), plus the floor's."""
         nk = self.grid.nk
-        offsets = np.reshape(state, (3, 1)) - self.index
+        offsets = np.array(state)[:, None] - self.index
         offsets[2] = (offsets[2] + nk // 2) % nk - nk // 2
         share = self._shares(offsets[:, None, :], 3)[:, 0]
         i0, i1, j0, j1 = self.window

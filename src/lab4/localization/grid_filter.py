@@ -184,7 +184,7 @@ class GridFilter(Localizer):
         b = self.state
         model = self.measurement_model
         i0, _, j0, j1 = b.window
-        ranges = model.floor_ranges(seen, b.window)[0].ravel()
+        ranges = model.floor_ranges(seen, b.window).ravel()
         order = np.argsort(-ranges, kind='stable')
         nj, nk = j1 - j0, self.states.nk
         thetas = np.arange(nk) * self.states.bin_width + b.heading_offset
@@ -257,7 +257,7 @@ class GridFilter(Localizer):
         near = b.near(best, self.window_cells)
         index, f = (b.index, b.fields) if near is None else (b.index[:, near], b.fields[:, near])
         p = f[W]
-        total = float(p.sum())
+        total = float(np.add.reduce(p))
         offset = np.dot(f[MX:MT], p)
         theta = index[2] * s.bin_width + f[MT]
         mean = ((float(np.dot(s.xs[index[0]], p)) + offset[0]) / total,

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from lab4.localization.belief import COVARIANCE, FULL, MEAN, MT, MX, MY, P, Q
+from lab4.localization.belief import COVARIANCE, FULL, MEAN, P, Q
 
 # Gaussian values below this are set to 0 at continuous poses (the particle filter's factors).
 TINY = 1e-30
@@ -36,6 +36,11 @@ LOWEST = -80.0
 # The outlier part of the range factor is a uniform density over 0..MAX_RANGE (m): a tag farther
 # than this could not be read (lab4.bag's farthest detection is 5.2 m).
 MAX_RANGE = 10.0
+# Rows of Belief.fields: the 3 x 3 covariance (FULL), and the pairs (P, Q) of its upper triangle.
+FULL_ROWS = COVARIANCE.start + FULL
+PAIRS = np.array([P, Q])
+# The bearing's gradient in x and y is (dy, -dx) / r^2: delta reversed, times this.
+TURN = np.array([[1.0], [-1.0]])
 
 
 def _floored(gaussian, eps):
@@ -91,6 +96,10 @@ class MeasurementModel(DetectionModel):
         DetectionModel.__init__(self, tags, range_noise, bearing_noise, outlier_probability)
         self.grid = grid
         self.closest = (0.5 * grid.cell) ** 2
+        self.inlier = 1.0 - outlier_probability
+        self.noises = (range_noise ** 2, bearing_noise ** 2)
+        # _tag_cells() of each tag seen so far.
+        self._cells = {}
 
     def _factor(self, fields, gradient, innovation, noise):
         """One scalar measurement of every state: the factor eps + (1 - eps) G of each (G its
@@ -98,15 +107,18 @@ class MeasurementModel(DetectionModel):
         `gradient` (3, n): the measurement's derivative in x, y, theta); the states' means and
         covariances take the Kalman update in place, weighted by the chance r that the
         measurement is not an outlier (the moment-matched mixture of the updated and the
-        untouched Gaussian: C - r (1 - (1 - r) z) g g^T / S, z = innovation^2 / S)."""
-        cov = fields[COVARIANCE]
-        g = (cov[FULL] * gradient).sum(axis=1)
-        inverse = gradient[0] * g[0] + gradient[1] * g[1] + gradient[2] * g[2]
+        untouched Gaussian: C - r (1 - (1 - r) z) g g^T / S, z = innovation^2 / S).
+
+        A belief mostly holds one to a few states, so numpy's cost per call is the cost here:
+        np.add.reduce rather than the .sum() method (its Python wrapper costs more than the sum
+        of a few states), and as few calls as the arithmetic allows."""
+        g = np.add.reduce(fields[FULL_ROWS] * gradient, axis=1)
+        inverse = np.add.reduce(gradient * g, axis=0)
         inverse += noise
         np.reciprocal(inverse, out=inverse)
         z = innovation * innovation * inverse
         gaussian = np.exp(-0.5 * z)
-        gaussian *= np.sqrt(noise * inverse) * (1.0 - self.outlier)
+        gaussian *= np.sqrt(noise * inverse) * self.inlier
         factor = gaussian + self.outlier
         # r, the chance that the measurement is not an outlier (1 without outliers).
         r = gaussian / factor if self.outlier else 1.0
@@ -114,12 +126,13 @@ class MeasurementModel(DetectionModel):
         fields[MEAN] += g * (inverse * innovation)
         # r (1 - (1 - r) z) / S
         inverse *= 1.0 - z + r * z
-        cov -= g[P] * g[Q] * inverse
+        pairs = g[PAIRS]
+        fields[COVARIANCE] -= pairs[0] * pairs[1] * inverse
         return factor
 
     def update(self, detections, centres, fields):
         """Score the known-id detections for the states whose cell and bin centres are `centres`
-        (x, y, heading arrays) and whose weight, mean offsets and covariances are `fields`
+        ((3, n): x, y, heading) and whose weight, mean offsets and covariances are `fields`
         (Belief.fields rows, updated in place). Returns (the product of P(z | state), or None
         when no detection has a known id; number used; number unknown).
 
@@ -130,26 +143,26 @@ class MeasurementModel(DetectionModel):
                  if d[0] in self.tags]
         if not known:
             return None, 0, len(detections)
-        x0, y0, theta0 = centres
         known = np.array(known)
-        # From each state's mean to each tag: (detection, x y, state).
-        delta = known[:, :2, None] - np.stack([x0 + fields[MX], y0 + fields[MY]])
+        # The mean pose (x, y, heading) of each state, and from it to each tag: (detection, x y,
+        # state).
+        pose = np.asarray(centres) + fields[MEAN]
+        delta = known[:, :2, None] - pose[:2]
         # A state within half a cell of a tag (where no robot can be) is scored as if half a
         # cell away: its bearing's gradient stays finite.
-        square = np.maximum((delta * delta).sum(axis=1), self.closest)
+        square = np.maximum(np.add.reduce(delta * delta, axis=1), self.closest)
         distance = np.sqrt(square)
         innovations = np.empty((len(known), 2, fields.shape[1]))
         innovations[:, 0] = np.hypot(known[:, 2:3], known[:, 3:4]) - distance
         bearing = (np.arctan2(known[:, 3:4], known[:, 2:3]) - np.arctan2(delta[:, 1], delta[:, 0])
-                   + (theta0 + fields[MT]))
+                   + pose[2])
         innovations[:, 1] = bearing - np.rint(bearing * (0.5 / math.pi)) * (2.0 * math.pi)
-        # Gradients (detection, range or bearing, x y theta, state).
+        # Gradients (detection, range or bearing, x y theta, state): the range's -delta / r,
+        # the bearing's (dy, -dx) / r^2 and -1.
         gradients = np.zeros((len(known), 2, 3, fields.shape[1]))
         gradients[:, 0, :2] = -delta / distance[:, None]
-        gradients[:, 1, 0] = delta[:, 1] / square
-        gradients[:, 1, 1] = -delta[:, 0] / square
+        gradients[:, 1, :2] = delta[:, ::-1] * TURN / square[:, None]
         gradients[:, 1, 2] = -1.0
-        noises = (self.range_noise ** 2, self.bearing_noise ** 2)
         prior = fields[MEAN].copy()
         out = None
         for d in range(len(known)):
@@ -157,32 +170,48 @@ class MeasurementModel(DetectionModel):
                 gradient = gradients[d, kind]
                 innovation = innovations[d, kind]
                 if out is not None:
-                    innovation = innovation - (gradient * (fields[MEAN] - prior)).sum(axis=0)
-                factor = self._factor(fields, gradient, innovation, noises[kind])
+                    innovation = innovation - np.add.reduce(gradient * (fields[MEAN] - prior),
+                                                            axis=0)
+                factor = self._factor(fields, gradient, innovation, self.noises[kind])
                 out = factor if out is None else out * factor
         return out, len(known), len(detections) - len(known)
+
+    def _tag_cells(self, tag_id):
+        """(the distance from every cell's centre of the grid to tag `tag_id`, the most the floor's
+        bearing factors of a detection of it can sum to over a cell's bins), each (nx, ny) and
+        made once per tag: the floor's bound and scoring read them for every cell of the grid,
+        and computed there they cost several times the rest of that work."""
+        cells = self._cells.get(tag_id)
+        if cells is None:
+            g = self.grid
+            tx, ty = self.tags[tag_id][:2]
+            distance = np.hypot(tx - g.xs[:, None], ty - g.ys[None, :])
+            spread = self._bearing_spread(distance)
+            # Sum over the bins of a peak-(sigma_b / sqrt(S)) Gaussian: at most one bin's worth
+            # plus its integral over the bins' spacing, and at most one per bin.
+            bins = np.minimum(np.sqrt(self.bearing_noise ** 2 / spread) * (
+                1.0 + np.sqrt(2.0 * math.pi * spread) / g.bin_width), g.nk)
+            cells = self._cells[tag_id] = (distance,
+                                           g.nk * self.outlier + (1.0 - self.outlier) * bins)
+        return cells
 
     def floor_ranges(self, detections, window):
         """The product of the range factors of the known-id `detections` for the floor's states
         (each at its cell's centre, uniform within the cell: the cell's variance h^2 / 12 added
-        to the noise) of the cells `window` (i0, i1, j0, j1): (nx, ny), and the distances from
-        each cell to each tag (a list of (nx, ny))."""
+        to the noise) of the cells `window` (i0, i1, j0, j1): (nx, ny)."""
         i0, i1, j0, j1 = window
         g = self.grid
         noise = self.range_noise ** 2
         spread = noise + g.cell ** 2 / 12.0
-        out, distances = 1.0, []
+        out = 1.0
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
                 continue
-            tx, ty = self.tags[tag_id][:2]
-            distance = np.hypot(tx - g.xs[i0:i1, None], ty - g.ys[None, j0:j1])
-            z = distance - math.hypot(x, y)
+            z = self._tag_cells(tag_id)[0][i0:i1, j0:j1] - math.hypot(x, y)
             gaussian = math.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * z * z / spread, LOWEST))
             out = out * (self.outlier + (1.0 - self.outlier) * gaussian)
-            distances.append(distance)
-        return out, distances
+        return out
 
     def _bearing_spread(self, distance):
         """The bearing factor's variance for a floor state at `distance` from the tag."""
@@ -204,7 +233,7 @@ class MeasurementModel(DetectionModel):
                 continue
             tx, ty = self.tags[tag_id][:2]
             dx, dy = tx - g.xs[i], ty - g.ys[j]
-            spread = self._bearing_spread(np.hypot(dx, dy))[:, None]
+            spread = self._bearing_spread(self._tag_cells(tag_id)[0][i, j])[:, None]
             off = (np.arctan2(dy, dx) - math.atan2(y, x))[:, None] - thetas
             off -= np.rint(off * (0.5 / math.pi)) * (2.0 * math.pi)
             gaussian = np.sqrt(noise / spread) * np.exp(
@@ -218,19 +247,11 @@ class MeasurementModel(DetectionModel):
         `window`: the range factors' product summed over the cells times the most the bearing
         factors of one detection can sum to over the bins (the others' are at most 1), the
         smallest over the detections."""
-        g = self.grid
-        noise = self.bearing_noise ** 2
-        ranges, distances = self.floor_ranges(detections, window)
-        best = math.inf
-        for distance in distances:
-            spread = self._bearing_spread(distance)
-            # Sum over the bins of a peak-(sigma_b / sqrt(S)) Gaussian: at most one bin's worth
-            # plus its integral over the bins' spacing, and at most one per bin.
-            bins = np.minimum(np.sqrt(noise / spread) * (
-                1.0 + np.sqrt(2.0 * math.pi * spread) / g.bin_width), g.nk)
-            best = min(best, float((ranges * (g.nk * self.outlier
-                                              + (1.0 - self.outlier) * bins)).sum()))
-        return best
+        i0, i1, j0, j1 = window
+        ranges = self.floor_ranges(detections, window)
+        sums = [float((ranges * self._tag_cells(tag_id)[1][i0:i1, j0:j1]).sum())
+                for tag_id, _, _, _ in detections if tag_id in self.tags]
+        return min(sums, default=math.inf)
 
 
 def to_frame(pose, detections):
