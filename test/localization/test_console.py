@@ -3,7 +3,8 @@ import math
 import pytest
 
 from lab4.localization.bag_reader import BagStream, OdomEvent, TagEvent
-from lab4.localization.console import COLUMNS, id_ranges, problem_line, step_line, summary_line
+from lab4.localization.console import (COLUMNS, foreign_map_problem, id_ranges, problem_line,
+                                       step_line, summary_line)
 from lab4.localization.localizer import ResidualSummary, Step
 
 
@@ -77,3 +78,12 @@ def _counts(**kw):
 ])
 def test_problem_line_says_why_a_run_could_do_nothing(stream, counts, expected):
     assert problem_line(stream, counts, {50, 51, 52, 60}, '/maps/t.csv') == expected
+
+
+def test_foreign_map_problem_only_when_the_map_holds_none_of_the_bag_ids():
+    stream = _stream([ODOM, TAGS, TagEvent(1.2, ((53, 1.0, 0.0, 0.1),))], tag_events=2)
+    assert foreign_map_problem(stream, {0: (1.0, 1.0, 0.3)}, '/maps/t.csv') == (
+        "none of the bag's tag ids 50, 53 is in the tag map /maps/t.csv: is tags:= the map of this "
+        "bag?")
+    assert foreign_map_problem(stream, {0: (1.0, 1.0, 0.3), 53: (2.0, 1.0, 0.3)}, '/t.csv') is None
+    assert foreign_map_problem(_stream([ODOM]), {0: (1.0, 1.0, 0.3)}, '/t.csv') is None

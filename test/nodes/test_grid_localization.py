@@ -137,13 +137,12 @@ def test_tag_map_without_the_bag_ids_is_an_error(node_module, monkeypatch, tiny,
                             detections=((50, 0.0, 0.05, 2.0), (53, 0.5, 0.05, 3.0)))
     assert _run(node_module, monkeypatch, dict(tiny, tags=str(tags))) == 2
     captured = capsys.readouterr()
-    assert captured.out.splitlines()[-1].startswith('# summary: ')
     assert captured.err.splitlines() == [
         "error: none of the bag's tag ids 50, 53 is in the tag map %s: is tags:= the map of "
         "this bag?" % tags]
-    # The series and the CSV stay as they are.
-    assert sum(line.startswith('motion ') for line in captured.out.splitlines()) > 0
-    assert open(tiny['output']).read().count('\n') > 1
+    # Said before the run: no step, no summary, no CSV.
+    assert [line for line in captured.out.splitlines() if not line.startswith('# grid_localization:')] == []
+    assert not os.path.exists(tiny['output'])
 
 
 def test_all_nan_odometry_is_an_error(node_module, monkeypatch, tiny, tmp_path, capsys):

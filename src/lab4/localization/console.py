@@ -52,6 +52,13 @@ def foreign_map_line(ids, tags_path):
             % (id_ranges(ids), tags_path))
 
 
+def foreign_map_problem(stream, tags, tags_path):
+    """foreign_map_line when the tag map `tags` ({id: position}) holds none of the ids the bag's
+    detections name, else None: checked before a run, which would otherwise only end in it."""
+    ids = stream.tag_ids()
+    return foreign_map_line(ids, tags_path) if ids and not ids & set(tags) else None
+
+
 def problem_line(stream, counts, unknown_ids, tags_path):
     """Why a whole run could do nothing, as one line for the user (the node prints it as
     `error: ...` after the summary and exits 2), or None when it moved and measured.

@@ -14,7 +14,8 @@ import time
 import rospy
 
 from lab4.localization.bag_reader import BagError, read_bag
-from lab4.localization.console import COLUMNS, problem_line, step_line, summary_line
+from lab4.localization.console import (COLUMNS, foreign_map_problem, problem_line, step_line,
+                                       summary_line)
 from lab4.localization.grid import GridError
 from lab4.localization.grid_filter import GridFilter
 from lab4.localization.localizer import Residuals
@@ -80,6 +81,10 @@ class GridLocalizationNode(object):
         try:
             stream = read_bag(bag, p['odom_topic'], p['tag_topic'])
             tags = load_tags(tags_path)
+            foreign = foreign_map_problem(stream, tags, tags_path)
+            if foreign:
+                # Said before the run, not after a whole bag of steps that never measured.
+                raise TagMapError(foreign)
             grid = make_grid(p)
             localizer = GridFilter(grid, tags, initial_pose=initial, warn=self._warn,
                                    **filter_arguments(p))

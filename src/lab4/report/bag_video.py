@@ -17,7 +17,7 @@ import numpy as np
 from lab4.common.paths import package_path
 from lab4.common.pose2d import compose
 from lab4.localization.bag_reader import BagError, read_bag
-from lab4.localization.console import (COLUMNS, foreign_map_line, problem_line, step_line,
+from lab4.localization.console import (COLUMNS, foreign_map_problem, problem_line, step_line,
                                        summary_line)
 from lab4.localization.grid import GridError
 from lab4.localization.grid_filter import GridFilter
@@ -54,10 +54,10 @@ class BagJob(object):
         if not self.stream.events:
             raise BagError(problem_line(self.stream, {}, set(), tags))
         self.tags = load_tags(tags)
-        ids = self.stream.tag_ids()
-        if ids and not ids & set(self.tags):
+        foreign = foreign_map_problem(self.stream, self.tags, tags)
+        if foreign:
             # Said before rendering, not after minutes of frames of a filter that never measured.
-            raise TagMapError(foreign_map_line(ids, tags))
+            raise TagMapError(foreign)
         self.grid = make_grid(self.params)
         self.filter = GridFilter(self.grid, self.tags, initial_pose=initial_pose,
                                  warn=lambda text: say('# warning: %s' % text),
