@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""rostest: /tags_robot carries lab4.bag's 610 detection arrays, in the robot frame and in order."""
+"""rostest: /tags_robot carries lab4.bag's 610 detection arrays, in the robot frame and in order,
+and the node ends once they are out."""
 import unittest
 
 import rospy
 import rostest
 
 from lab4.msg import TagObservation
+from lab4.nodes.watch import node_answers
 
 
 class TestTagFrames(unittest.TestCase):
@@ -25,6 +27,9 @@ class TestTagFrames(unittest.TestCase):
         self.assertAlmostEqual(first.positions[0].y, -0.72507, places=4)
         stamps = [m.header.stamp.to_sec() for m in received]
         self.assertEqual(stamps, sorted(stamps))
+        while node_answers('/tag_frames') and rospy.Time.now() < deadline:
+            rospy.sleep(0.1)
+        self.assertFalse(node_answers('/tag_frames'), 'tag_frames still runs after its bag')
 
 
 if __name__ == '__main__':

@@ -1,12 +1,26 @@
-"""ROS node: publish the AprilTag detections of a bag in the robot frame as lab4/TagObservation."""
+"""ROS node: publish the AprilTag detections of a bag in the robot frame as lab4/TagObservation.
+
+Paced by the bag's header stamps at ~rate bag seconds per wall second (1: real time, as `rosbag
+play`; 0: as fast as possible), after ~start_delay s for subscribers to connect; the node ends
+when the bag is done (tag_frames.launch with it). A subscriber that connects later misses what
+went out before: messages are not latched.
+"""
 import sys
+import time
 
 import rospy
 from geometry_msgs.msg import Point
 
 from lab4.localization.bag_reader import DEFAULT_TOPICS, BagError, TagEvent, read_bag
 from lab4.msg import TagObservation
-from lab4.nodes.params import user_path
+from lab4.nodes.params import ParamError, typed_param, user_path
+
+# s after the last message before the node ends: its publisher's queue goes out first.
+END_DELAY = 1.0
+
+
+def say(line):
+    print(line, flush=True)
 
 
 class TagFramesNode(object):
@@ -20,29 +34,42 @@ class TagFramesNode(object):
         self.pub = rospy.Publisher('tags_robot', TagObservation, queue_size=1000)
 
     def run(self):
-        if self.bag is None:
-            rospy.logfatal('error: parameter ~bag not set (roslaunch lab4 tag_frames.launch bag:=BAG, '
-                           'or rosrun lab4 tag_frames _bag:=BAG)')
-            return 2
         try:
+            if self.bag is None:
+                raise ParamError('parameter ~bag not set (roslaunch lab4 tag_frames.launch bag:=BAG, '
+                                 'or rosrun lab4 tag_frames _bag:=BAG)')
+            rate = typed_param('rate', 1.0)
+            if rate < 0:
+                raise ParamError('parameter ~rate must be >= 0 (0 = as fast as possible), not %g' % rate)
+            start_delay = typed_param('start_delay', 1.0)
             stream = read_bag(user_path(self.bag), self.odom_topic, self.tag_topic)
-        except BagError as err:
-            rospy.logfatal('error: %s', err)
+        except (ParamError, BagError) as err:
+            print('error: %s' % err, file=sys.stderr, flush=True)
             return 2
-        rospy.loginfo(stream.summary())
-        # Give late subscribers (rostest, rostopic echo) a moment to connect before streaming.
-        rospy.sleep(rospy.get_param('~start_delay', 1.0))
-        for event in stream.events:
+        say('# tag_frames: %s; publishing on %s at rate %g (%s)'
+            % (stream.summary(), self.pub.resolved_name, rate,
+               'as fast as possible' if rate == 0 else 'bag seconds per wall second'))
+        # Give subscribers (rostest, rostopic echo started with it) a moment to connect.
+        time.sleep(start_delay)
+        tags = [e for e in stream.events if isinstance(e, TagEvent)]
+        sent, started = 0, time.time()
+        for event in tags:
+            if rate > 0:
+                ahead = (event.stamp - tags[0].stamp) / rate - (time.time() - started)
+                if ahead > 0:
+                    time.sleep(ahead)
             if rospy.is_shutdown():
                 break
-            if isinstance(event, TagEvent):
-                msg = TagObservation(ids=[t[0] for t in event.tags],
-                                     positions=[Point(*t[1:]) for t in event.tags])
-                msg.header.stamp = rospy.Time.from_sec(event.stamp)
-                msg.header.frame_id = self.frame_id
-                self.pub.publish(msg)
-        rospy.loginfo('published %d tag observations', stream.counts['tag_events'])
-        rospy.spin()
+            msg = TagObservation(ids=[t[0] for t in event.tags],
+                                 positions=[Point(*t[1:]) for t in event.tags])
+            msg.header.stamp = rospy.Time.from_sec(event.stamp)
+            msg.header.frame_id = self.frame_id
+            self.pub.publish(msg)
+            sent += 1
+        span = tags[-1].stamp - tags[0].stamp if tags else 0.0
+        say('# tag_frames: published %d of %d tag observations (%.1f s of bag) in %.1f s; done'
+            % (sent, len(tags), span, time.time() - started))
+        time.sleep(END_DELAY)
         return 0
 
 
