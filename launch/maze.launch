@@ -32,7 +32,9 @@
     <param name="rate" value="$(arg rate)"/>
     <param name="rviz" type="str" value="$(arg rviz)"/>
     <param name="robot" type="str" value="$(arg robot)"/>
-    <rosparam if="$(eval arg('noise') != '')" param="noise" subst_value="true">$(arg noise)</rosparam>
+    <!-- As text, read as YAML by the node: a mapping set over config/maze.yaml's profile name
+         would draw roslaunch's "conflicts with parent parameter" warning. -->
+    <param if="$(eval arg('noise') != '')" name="noise" type="str" value="$(arg noise)"/>
     <!-- With a controller the clock starts with its first step call (lockstep). -->
     <param name="wait_for_controller" value="$(arg wait_for_controller)"/>
   </node>

@@ -147,6 +147,17 @@ def test_noise_parameters():
         noise_parameters([1, 2])
 
 
+def test_noise_as_yaml_text_as_maze_launch_passes_it():
+    assert noise_parameters('{lidar_sigma: 0.01}') == dict(NOISE_PROFILES['default'], lidar_sigma=0.01)
+    assert noise_parameters('compass_sigma: 2') == dict(NOISE_PROFILES['default'], compass_sigma=2.0)
+    assert noise_parameters('noisy') == NOISE_PROFILES['noisy']
+    with pytest.raises(ValueError, match='unknown noise parameter'):
+        noise_parameters('{lidar_bias: 1}')
+    with pytest.raises(ValueError, match=r"^noise '\{lidar_sigma: ' is neither a profile \(default, noisy\) "
+                                         r"nor a YAML mapping, e.g. \{lidar_sigma: 0.01\}$"):
+        noise_parameters('{lidar_sigma: ')
+
+
 def test_a_twist_uses_the_robots_own_wheels_and_axle(task1):
     for model in (ROSBOT, HAMBOT):
         sim = MazeSimulation(task1, StartPose(0.0, 0.0, 0.0), model=model)

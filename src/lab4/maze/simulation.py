@@ -16,6 +16,7 @@ import math
 from collections.abc import Mapping
 
 import numpy as np
+import yaml
 
 from lab4.maze.camera import Camera
 from lab4.maze.collision import Collider
@@ -41,7 +42,17 @@ _LIDAR, _SLIP, _COMPASS = 0, 1, 2      # noise stream ids
 
 def noise_parameters(noise):
     """A full noise dict from a profile name or a mapping of overrides of the 'default' profile,
-    each a finite number >= 0; ValueError (one line) for anything else."""
+    each a finite number >= 0, or the YAML text of such a mapping (maze.launch passes its noise
+    arg as text: a mapping set over maze.yaml's profile name would draw roslaunch's "conflicts
+    with parent parameter" warning); ValueError (one line) for anything else."""
+    if isinstance(noise, str) and noise not in NOISE_PROFILES:
+        try:
+            parsed = yaml.safe_load(noise)
+        except yaml.YAMLError:
+            raise ValueError('noise %r is neither a profile (%s) nor a YAML mapping, e.g. '
+                             '{lidar_sigma: 0.01}' % (noise, ', '.join(sorted(NOISE_PROFILES))))
+        if isinstance(parsed, Mapping):
+            noise = parsed
     if isinstance(noise, str):
         if noise not in NOISE_PROFILES:
             raise ValueError('unknown noise profile %r (profiles: %s)'
