@@ -26,3 +26,11 @@ def test_every_row_is_on_disk_before_close(tmp_path):
 def test_unwritable_path_raises_the_callers_error(tmp_path):
     with pytest.raises(Refused, match='^cannot write log %s: ' % re.escape(str(tmp_path))):
         LiveCsv(str(tmp_path), ['a'], Refused, 'log')      # a folder cannot be opened as a file
+
+
+def test_a_file_in_the_path_is_said_as_such(tmp_path):
+    blocker = tmp_path / 'run.csv'
+    blocker.write_text('a\n')
+    with pytest.raises(Refused, match='^cannot write log %s: %s is a file, not a folder$' % (
+            re.escape(str(blocker / 'x.csv')), re.escape(str(blocker)))):
+        LiveCsv(str(blocker / 'x.csv'), ['a'], Refused, 'log')

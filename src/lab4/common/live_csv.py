@@ -1,10 +1,11 @@
 """A CSV file written as a run goes, for the maze tasks' run logs and the localization trajectory.
 
 Every row is flushed when written, so a run stopped by Ctrl-C or a crash leaves a valid file of
-every row so far. Lines end in '\n'.
+every row so far. Lines end in '\n'. Missing folders of the path are created.
 """
 import csv
-import os
+
+from lab4.common.paths import make_parent_folder
 
 
 class LiveCsv(object):
@@ -16,7 +17,7 @@ class LiveCsv(object):
     def __init__(self, path, header, error=OSError, what='file'):
         self.path, self.header = path, list(header)
         try:
-            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+            make_parent_folder(path)
             self._file = open(path, 'w', newline='')
         except OSError as err:
             raise error('cannot write %s %s: %s' % (what, path, err.strerror or err))

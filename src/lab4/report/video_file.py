@@ -11,6 +11,8 @@ import tempfile
 
 import numpy as np
 
+from lab4.common.paths import make_parent_folder
+
 FORMATS = ('.mp4', '.gif')
 # x264 settings: 'veryfast' keeps the encoder well ahead of the renderer on 2 cores; CRF 20 keeps
 # the console's small glyphs crisp (mostly static frames cost little at any quality).
@@ -68,10 +70,8 @@ class VideoFile(object):
         self.frames = 0
         ext = os.path.splitext(path)[1].lower()
         folder = os.path.dirname(self.path)
-        if os.path.exists(folder) and not os.path.isdir(folder):
-            raise VideoError('cannot write %s: %s is a file, not a folder' % (path, folder))
         try:
-            os.makedirs(folder, exist_ok=True)
+            make_parent_folder(self.path)
             handle, self.temporary = tempfile.mkstemp(
                 dir=folder, prefix='.%s.' % os.path.basename(path), suffix=ext)
         except OSError as err:
