@@ -23,10 +23,15 @@ def test_bag_video_frames_and_filter(tmp_path, ffmpeg):
     assert job.prepare((320, 180), 16.0, 2.0) == '%.1f s of bag' % job.duration
     path = str(tmp_path / 'bag.mp4')
     video = VideoFile(path, (320, 180), 2.0, ffmpeg)
-    job.render(video, None)
+    reported = []
+    job.render(video, lambda done, total: reported.append((done, total)))
     video.close()
     run = int(math.floor(job.duration * 2.0 / 16.0)) + 1
     expected = int(round(TITLE_SECONDS * 2)) + run + int(round(FINAL_SECONDS * 2))
+    # The progress counts what the video holds, cards included, up to the same total.
+    assert reported[-1] == (expected, expected) and len(reported) >= 5
+    assert {total for _, total in reported} == {expected}
+    assert [done for done, _ in reported] == sorted(done for done, _ in reported)
     stream = probe(path)
     assert (stream['width'], stream['height'], int(stream['nb_read_frames'])) == (320, 180, expected)
     assert decode(path, 320, 180).shape[0] == expected

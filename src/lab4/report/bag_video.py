@@ -75,11 +75,21 @@ class BagJob(object):
         return '%.1f s of bag' % self.duration
 
     def render(self, video, progress):
+        """The title card, a frame per frame time, the closing card; progress(done, total) every
+        10 % of all of them (cards included, as the last line's count)."""
         fps = self.fps
-        video.write(self.view.title_card(), int(round(TITLE_SECONDS * fps)))
+        title, final = int(round(TITLE_SECONDS * fps)), int(round(FINAL_SECONDS * fps))
+        frames = len(self.frame_times)
+        total, every = title + frames + final, max((title + frames + final) // 10, 1)
+
+        def written(done, count):
+            if progress and ((done + count) // every != done // every or done + count == total):
+                progress(done + count, total)
+            return done + count
+        video.write(self.view.title_card(), title)
+        done = written(0, title)
         residuals = Residuals(self.tags)
         fed = 0
-        total, every = len(self.frame_times), max(len(self.frame_times) // 10, 1)
         filtering = 0.0
         for k, stamp in enumerate(np.append(self.frame_times, np.inf)):
             # The last pass takes the events after the last frame (less than a frame's worth).
@@ -91,17 +101,17 @@ class BagJob(object):
                 residuals.add(step)
                 self.view.step(step)
             fed = until
-            if k == total:
+            if k == frames:
                 break
             video.write(self.view.frame(stamp, self.filter))
-            if progress and (k + 1) % every == 0:
-                progress(k + 1, total)
+            done = written(done, 1)
         problem = problem_line(self.stream, self.filter.counts, self.filter.unknown_ids, self.tags_path)
         if problem:
             raise BagError(problem)
         # The node's summary line; its wall time is the filter's own (the render's is printed).
         summary = summary_line(self.filter.counts, residuals.summary(), filtering)
-        video.write(self.view.final_card(summary), int(round(FINAL_SECONDS * fps)))
+        video.write(self.view.final_card(summary), final)
+        written(done, final)
 
 
 class BagVideo(object):
