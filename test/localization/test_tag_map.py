@@ -41,8 +41,11 @@ def test_missing_and_not_a_file(tmp_path):
         load_tags(str(tmp_path))
 
 
-def test_binary_file(tmp_path):
-    path = tmp_path / 'tags.csv'
-    path.write_bytes(b'\xff\xfe\x00\x81')
-    with pytest.raises(TagMapError):
+@pytest.mark.parametrize('content', [b'\xff\xfe\x00\x81', b'#ROSBAG V2.0\n\x00\x01op=\x03\n'])
+def test_binary_file(tmp_path, content):
+    path = tmp_path / 'lab4.bag'
+    path.write_bytes(content)
+    with pytest.raises(TagMapError) as info:
         load_tags(str(path))
+    assert str(info.value) == ('tag map %s is not a text CSV of tag positions (id, x, y, z per line)'
+                               % path)

@@ -136,7 +136,7 @@ def test_unreadable_run_file_is_a_note(tmp_path, capsys):
 @pytest.mark.parametrize('args, message', [
     (['missing.csv'], 'file not found'),
     ([TAGS], 'has no column stamp'),
-    (['{csv}', '--tags', BAG], 'cannot read tag map'),
+    (['{csv}', '--tags', BAG], 'is not a text CSV of tag positions'),
     (['{csv}', '--bag', TAGS], 'as a bag'),
     (['{csv}', '--truth', TAGS], 'has no column stamp'),
     (['{csv}', '--out', '/nonexistent/dir/x.png'], 'cannot write'),

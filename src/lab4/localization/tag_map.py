@@ -27,11 +27,22 @@ def load_tags(path):
     if not os.path.isfile(path):
         raise TagMapError('tag map is not a file: %s' % path)
     tags = {}
+    # Binary bytes (a bag given as tags:=, say) are said as such: the decoder's words would not help.
+    not_text = TagMapError('tag map %s is not a text CSV of tag positions (id, x, y, z per line)' % path)
     try:
         with open(path, newline='') as f:
-            rows = [(n, [c.strip() for c in row]) for n, row in enumerate(csv.reader(f), 1)]
-    except (OSError, UnicodeDecodeError, csv.Error) as err:
-        raise TagMapError('cannot read tag map %s: %s' % (path, err))
+            text = f.read()
+    except OSError as err:
+        raise TagMapError('cannot read tag map %s: %s' % (path, err.strerror or err))
+    except UnicodeDecodeError:
+        raise not_text
+    if '\0' in text:
+        raise not_text
+    try:
+        rows = [(n, [c.strip() for c in row])
+                for n, row in enumerate(csv.reader(text.splitlines(keepends=True)), 1)]
+    except csv.Error:
+        raise not_text
     rows = [(n, row) for n, row in rows if any(row) and not row[0].startswith('#')]
     if rows and _is_header(rows[0][1]):
         rows = rows[1:]
