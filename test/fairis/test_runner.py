@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from lab4.fairis.runner import default_log_name, parse_noise
+from lab4.fairis.runner import default_log_name, parse_noise, run_log_path
 
 ROSBOT_DRIVE = '''
 from fairis_tools.my_robot import MyRobot
@@ -108,6 +108,14 @@ def test_a_world_without_a_grid_says_so_in_the_summary(fairis, tmp_path):
 def test_the_default_run_log_is_named_for_the_folder_too():
     assert default_log_name('/pkg/examples/rosbot/lab4_task1.py') == 'rosbot_lab4_task1.csv'
     assert default_log_name('/pkg/examples/hambot/lab4_task1.py') == 'hambot_lab4_task1.csv'
+
+
+def test_the_run_log_path(monkeypatch, tmp_path):
+    monkeypatch.setenv('ROS_HOME', str(tmp_path))
+    assert run_log_path(None, '/pkg/examples/hambot/lab4_task2.py') == str(
+        tmp_path / 'lab4' / 'fairis' / 'hambot_lab4_task2.csv')
+    monkeypatch.chdir(tmp_path)
+    assert run_log_path('logs/run.csv', '/pkg/examples/hambot/lab4_task2.py') == str(tmp_path / 'logs' / 'run.csv')
 
 
 def test_bad_input_is_one_line(fairis, tmp_path):

@@ -65,6 +65,12 @@ def default_log_name(controller):
     return '%s_%s.csv' % (folder, os.path.splitext(os.path.basename(controller))[0])
 
 
+def run_log_path(log, controller):
+    """The run log: --log as given (made absolute), else $ROS_HOME/lab4/fairis/FOLDER_NAME.csv.
+    The --ros roslaunch log goes beside it under the same stem."""
+    return os.path.abspath(log) if log else ros_home_path('lab4', 'fairis', default_log_name(controller))
+
+
 def controller_traceback(err, controller):
     """The traceback of `err` from the controller's first frame on (the runner's frames cut). With
     no frame of the controller's it never ran (a SyntaxError in it): the error alone, file, line
@@ -231,7 +237,7 @@ def main(argv=None, ros_backend=None):
         model, reason = choose_generation(controller, my_robot)
     else:
         model, reason = ROBOTS[args.robot], '--robot'
-    log_path = os.path.abspath(args.log) if args.log else ros_home_path('lab4', 'fairis', default_log_name(controller))
+    log_path = run_log_path(args.log, controller)
     options = RunOptions(world=args.world, worlds_dir=args.worlds,
                          start=args.start, seed=args.seed, noise=args.noise, max_time=args.max_time,
                          explicit_robot=args.robot != 'auto')

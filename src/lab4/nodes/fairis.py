@@ -4,7 +4,8 @@
 With --ros the runner starts maze.launch (robot, world, start, seed and noise of the run; lockstep:
 the clock waits for the controller's first step; rviz with --rviz) once the controller has named its
 world, and drives the node through RosRobot: every step is one call of maze_sim/step, teleports
-go to maze_sim/teleport. roslaunch's output goes to NAME_roslaunch.log beside the run log; the
+go to maze_sim/teleport. roslaunch's output goes to STEM_roslaunch.log beside the run log STEM.csv
+(by default FOLDER_NAME: the rosbot and hambot examples keep one each); the
 launch is stopped when the run ends. The master is the one at ROS_MASTER_URI (roslaunch starts it
 when none runs), so rostopic or a second rviz can watch.
 """
@@ -15,7 +16,7 @@ import time
 import rospy
 
 from lab4.fairis.runner import main as run_controller
-from lab4.fairis.runner import ros_home_path
+from lab4.fairis.runner import run_log_path
 from lab4.fairis.session import RunAborted
 from lab4.nodes.maze_launch import LaunchError, MazeLaunch
 from lab4.nodes.robot import RosRobot
@@ -36,9 +37,7 @@ class RosBackend(object):
     def __init__(self, args):
         self.rviz = args.rviz
         self.rate = args.rate if args.rate is not None else (1.0 if args.rviz else 0.0)
-        stem = os.path.splitext(os.path.basename(args.controller))[0]
-        base = os.path.splitext(os.path.abspath(args.log))[0] if args.log else ros_home_path('lab4', 'fairis', stem)
-        self.log_path = base + '_roslaunch.log'
+        self.log_path = os.path.splitext(run_log_path(args.log, args.controller))[0] + '_roslaunch.log'
         self.launch = None
 
     def __call__(self, world_ref, world, model, pose, options):
