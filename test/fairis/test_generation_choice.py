@@ -1,4 +1,4 @@
-from lab4.fairis.generation_choice import choose_generation
+from lab4.fairis.generation_choice import choose_generation, other_generation_of
 from lab4.maze.robots import HAMBOT, ROSBOT
 
 
@@ -41,3 +41,11 @@ def test_imported_helper_modules_of_the_folder_count(tmp_path):
     write(tmp_path, 'moves.py', 'def spin(robot):\n    robot.set_left_motor_velocity(2)\n    robot.imu.getRollPitchYaw()\n')
     write(tmp_path, 'unrelated.py', 'robot.set_left_motors_velocity(1)\nrobot.rgb_camera\nrobot.compass\n')
     assert choose_generation(write(tmp_path, 'i.py', 'import moves\nmoves.spin(robot)\n'))[0] is HAMBOT
+
+
+def test_other_generation_of_a_name():
+    assert other_generation_of('rgb_camera', HAMBOT) is ROSBOT
+    assert other_generation_of('set_left_motor_velocity', ROSBOT) is HAMBOT
+    assert other_generation_of('rgb_camera', ROSBOT) is None      # its own name
+    assert other_generation_of('no_such_device', HAMBOT) is None
+    assert other_generation_of(None, HAMBOT) is None

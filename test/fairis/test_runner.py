@@ -200,3 +200,14 @@ def test_a_reader_that_goes_away_does_not_break_the_run(tmp_path):
     assert run.wait(timeout=60) == 0 and 'Traceback' not in err, err
     with open(log) as f:
         assert float(list(csv.DictReader(f))[-1]['time_s']) >= 3.0     # ran to --max-time
+
+
+def test_a_name_of_the_other_generation_gets_a_hint(fairis, tmp_path):
+    text = 'from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\nrobot.rgb_camera.enable(32)\n'
+    status, out, err = fairis(controller(tmp_path, text), '--robot', 'hambot')
+    assert status == 1
+    assert err.splitlines()[-2:] == [
+        "AttributeError: 'MyRobot' object has no attribute 'rgb_camera'",
+        'fairis: rgb_camera is a RosBot name, and this run drives the HamBot (--robot hambot); try --robot rosbot']
+    status, out, err = fairis(controller(tmp_path, text.replace('rgb_camera', 'no_such_device')), '--robot', 'hambot')
+    assert status == 1 and err.splitlines()[-1].startswith('AttributeError: ')     # no hint for a plain typo

@@ -99,3 +99,11 @@ def choose_generation(controller, my_robot=None):
                         else 'as many names of each (%s; %s): the default'
                         % (', '.join(found[ROSBOT]), ', '.join(found[HAMBOT])))
     return winner, 'the controller uses %s' % ', '.join(found[winner][:4])
+
+
+def other_generation_of(name, model):
+    """The generation other than `model` whose robot has the attribute `name` (a controller calling
+    `.rgb_camera` on a HamBot: a RosBot name), or None."""
+    others = [other for other in (ROSBOT, HAMBOT)
+              if other is not model and name in _ATTRIBUTES[other] and name not in _ATTRIBUTES[model]]
+    return others[0] if others else None

@@ -24,7 +24,7 @@ import traceback
 from lab4.common.command_line import Parser, non_negative_int, positive_float
 from lab4.fairis import generations  # noqa: F401  (the stand-ins' classes, loaded before any run)
 from lab4.fairis.figures import saved_figures
-from lab4.fairis.generation_choice import choose_generation
+from lab4.fairis.generation_choice import choose_generation, other_generation_of
 from lab4.fairis.import_hook import MY_ROBOT_MODULES, StandIns
 from lab4.fairis.session import RunAborted, RunOptions, Session, SimulationOver
 from lab4.maze.robots import ROBOTS
@@ -110,9 +110,19 @@ def my_robot_hint(err, controller, cwd):
                if os.path.isfile(beside) else ''))
 
 
-def execute(controller, my_robot=None, user_cwd=None):
+def generation_hint(err, model, reason):
+    """A line for an AttributeError on a name of the other generation's robot (a RosBot controller
+    run on the HamBot): the run's robot is the wrong one."""
+    other = other_generation_of(getattr(err, 'name', None), model) if isinstance(err, AttributeError) else None
+    if other is None:
+        return None
+    return ('fairis: %s is a %s name, and this run drives the %s (%s); try --robot %s'
+            % (err.name, other.label, model.label, reason, other.name))
+
+
+def execute(controller, my_robot, user_cwd, model, reason):
     """Run the controller script; (outcome words, exit status). `user_cwd`: where the command was
-    typed, for the paths a hint names."""
+    typed, for the paths a hint names; `model` and `reason`: the run's robot generation and why."""
     try:
         runpy.run_path(controller, run_name='__main__')
         return 'returned', 0
@@ -127,8 +137,9 @@ def execute(controller, my_robot=None, user_cwd=None):
     except BaseException as err:   # the controller's own error: its traceback, as Python shows it
         sys.stdout.flush()
         print(controller_traceback(err, controller), end='', file=sys.stderr, flush=True)
-        hint = None if my_robot else my_robot_hint(err, controller, user_cwd or os.getcwd())
-        if hint:
+        hints = [None if my_robot else my_robot_hint(err, controller, user_cwd or os.getcwd()),
+                 generation_hint(err, model, reason)]
+        for hint in filter(None, hints):
             print(hint, file=sys.stderr, flush=True)
         return 'raised %s' % type(err).__name__, 1
 
@@ -236,7 +247,7 @@ def main(argv=None, ros_backend=None):
     if args.robot == 'auto':
         model, reason = choose_generation(controller, my_robot)
     else:
-        model, reason = ROBOTS[args.robot], '--robot'
+        model, reason = ROBOTS[args.robot], '--robot %s' % args.robot
     log_path = run_log_path(args.log, controller)
     options = RunOptions(world=args.world, worlds_dir=args.worlds,
                          start=args.start, seed=args.seed, noise=args.noise, max_time=args.max_time,
@@ -249,7 +260,7 @@ def main(argv=None, ros_backend=None):
         with Session(options, model, backend, say, log_path) as session:
             with StandIns(os.path.dirname(controller), my_robot), as_webots_runs(controller), \
                     saved_figures(os.path.splitext(log_path)[0]) as figures:
-                outcome, status = execute(controller, my_robot, user_cwd)
+                outcome, status = execute(controller, my_robot, user_cwd, model, reason)
             if session.ended:
                 outcome += ' (%s)' % session.ended
             files = ['run log %s' % log_path] if session.robot else []
