@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from lab4.fairis.runner import default_log_name, parse_noise
+from lab4.fairis.runner import default_log_name, parse_noise, run_log_path
 
 ROSBOT_DRIVE = '''
 from fairis_tools.my_robot import MyRobot
@@ -110,6 +110,14 @@ def test_the_default_run_log_is_named_for_the_folder_too():
     assert default_log_name('/pkg/examples/hambot/lab4_task1.py') == 'hambot_lab4_task1.csv'
 
 
+def test_the_run_log_path(monkeypatch, tmp_path):
+    monkeypatch.setenv('ROS_HOME', str(tmp_path))
+    assert run_log_path(None, '/pkg/examples/hambot/lab4_task2.py') == str(
+        tmp_path / 'lab4' / 'fairis' / 'hambot_lab4_task2.csv')
+    monkeypatch.chdir(tmp_path)
+    assert run_log_path('logs/run.csv', '/pkg/examples/hambot/lab4_task2.py') == str(tmp_path / 'logs' / 'run.csv')
+
+
 def test_bad_input_is_one_line(fairis, tmp_path):
     ok = controller(tmp_path, 'print(1)\n')
     for args, message in (
@@ -192,3 +200,14 @@ def test_a_reader_that_goes_away_does_not_break_the_run(tmp_path):
     assert run.wait(timeout=60) == 0 and 'Traceback' not in err, err
     with open(log) as f:
         assert float(list(csv.DictReader(f))[-1]['time_s']) >= 3.0     # ran to --max-time
+
+
+def test_a_name_of_the_other_generation_gets_a_hint(fairis, tmp_path):
+    text = 'from fairis_tools.my_robot import MyRobot\nrobot = MyRobot()\nrobot.rgb_camera.enable(32)\n'
+    status, out, err = fairis(controller(tmp_path, text), '--robot', 'hambot')
+    assert status == 1
+    assert err.splitlines()[-2:] == [
+        "AttributeError: 'MyRobot' object has no attribute 'rgb_camera'",
+        'fairis: rgb_camera is a RosBot name, and this run drives the HamBot (--robot hambot); try --robot rosbot']
+    status, out, err = fairis(controller(tmp_path, text.replace('rgb_camera', 'no_such_device')), '--robot', 'hambot')
+    assert status == 1 and err.splitlines()[-1].startswith('AttributeError: ')     # no hint for a plain typo
