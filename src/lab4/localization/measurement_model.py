@@ -36,11 +36,10 @@ LOWEST = -80.0
 # The outlier part of the range factor is a uniform density over 0..MAX_RANGE (m): a tag farther
 # than this could not be read (lab4.bag's farthest detection is 5.2 m).
 MAX_RANGE = 10.0
-# Rows of Belief.fields: the 3 x 3 covariance (FULL), and the pairs (P, Q) of its upper triangle.
+# Rows of Belief.fields holding the 3 x 3 covariance (FULL).
 FULL_ROWS = COVARIANCE.start + FULL
-PAIRS = np.array([P, Q])
 # The bearing's gradient in x and y is (dy, -dx) / r^2: delta reversed, times this.
-TURN = np.array([[1.0], [-1.0]])
+TURN = np.array([1.0, -1.0])
 
 
 def _floored(gaussian, eps):
@@ -98,37 +97,33 @@ class MeasurementModel(DetectionModel):
         self.closest = (0.5 * grid.cell) ** 2
         self.inlier = 1.0 - outlier_probability
         self.noises = (range_noise ** 2, bearing_noise ** 2)
+        # A factor is (1 - eps) sqrt(noise) (G' + eps / ((1 - eps) sqrt(noise))), G' = exp(-z / 2)
+        # / sqrt(S): update() works with the bracket and multiplies by the constants once.
+        keep = [self.inlier * math.sqrt(noise) for noise in self.noises]
+        self._outlier_share = [outlier_probability / k for k in keep]
+        self._scale = keep[0] * keep[1]
         # _tag_cells() of each tag seen so far.
         self._cells = {}
 
-    def _factor(self, fields, gradient, innovation, noise):
-        """One scalar measurement of every state: the factor eps + (1 - eps) G of each (G its
-        peak-1 Gaussian of the innovation under `noise` + the state's own variance along
-        `gradient` (3, n): the measurement's derivative in x, y, theta); the states' means and
-        covariances take the Kalman update in place, weighted by the chance r that the
-        measurement is not an outlier (the moment-matched mixture of the updated and the
-        untouched Gaussian: C - r (1 - (1 - r) z) g g^T / S, z = innovation^2 / S).
+    def _scalar(self, innovation, spread, kind):
+        """One scalar measurement (range: kind 0, bearing: 1) of every state, its variance along
+        the gradient h being `spread` (h^T C h): (the factor over (1 - eps) sqrt(noise), the
+        mean's step along g = C h, the covariance's weight of g g^T), each (n,).
 
-        A belief mostly holds one to a few states, so numpy's cost per call is the cost here:
-        np.add.reduce rather than the .sum() method (its Python wrapper costs more than the sum
-        of a few states), and as few calls as the arithmetic allows."""
-        g = np.add.reduce(fields[FULL_ROWS] * gradient, axis=1)
-        inverse = np.add.reduce(gradient * g, axis=0)
-        inverse += noise
+        The factor is eps + (1 - eps) G, G the peak-1 Gaussian of the innovation under
+        S = spread + noise; the Kalman update is weighted by the chance r that the scalar is not
+        an outlier (the moment-matched mixture of the updated and the untouched Gaussian:
+        mean + r innovation / S g, C - r (1 - (1 - r) z) / S g g^T, z = innovation^2 / S)."""
+        inverse = spread + self.noises[kind]
         np.reciprocal(inverse, out=inverse)
-        z = innovation * innovation * inverse
+        scaled = innovation * inverse
+        z = innovation * scaled
         gaussian = np.exp(-0.5 * z)
-        gaussian *= np.sqrt(noise * inverse) * self.inlier
-        factor = gaussian + self.outlier
+        gaussian *= np.sqrt(inverse)
+        factor = gaussian + self._outlier_share[kind]
         # r, the chance that the measurement is not an outlier (1 without outliers).
         r = gaussian / factor if self.outlier else 1.0
-        inverse *= r
-        fields[MEAN] += g * (inverse * innovation)
-        # r (1 - (1 - r) z) / S
-        inverse *= 1.0 - z + r * z
-        pairs = g[PAIRS]
-        fields[COVARIANCE] -= pairs[0] * pairs[1] * inverse
-        return factor
+        return factor, r * scaled, r * inverse * (1.0 - z + r * z)
 
     def update(self, detections, centres, fields):
         """Score the known-id detections for the states whose cell and bin centres are `centres`
@@ -137,44 +132,69 @@ class MeasurementModel(DetectionModel):
         when no detection has a known id; number used; number unknown).
 
         Every detection's range and bearing are linearised at the states' means before the
-        update and applied one after the other, each innovation less what the earlier ones
-        moved the means: the sequential form of the joint update."""
-        known = [(self.tags[d[0]][0], self.tags[d[0]][1], d[1], d[2]) for d in detections
-                 if d[0] in self.tags]
+        update and applied one after the other (_scalar), each innovation less what the earlier
+        ones moved the means: the sequential form of the joint update.
+
+        A belief mostly holds one to a few states, so numpy's cost per call is the cost here.
+        So a detection's two scalars are taken together: with u = C h and a = h^T C h of both
+        (one np.matmul each over the states), the bearing's after the range's are
+        g = u_b - k_r a_br u_r and a_bb - k_r a_br^2, its innovation less c_r a_br, and the mean
+        and covariance move once per detection; the constant (1 - eps) sqrt(noise) of each
+        factor is taken out and multiplied in once."""
+        # (tag x, tag y, measured range, measured bearing) of each known-id detection.
+        known = [self.tags[tag_id][:2] + (math.hypot(x, y), math.atan2(y, x))
+                 for tag_id, x, y, _ in detections if tag_id in self.tags]
         if not known:
             return None, 0, len(detections)
         known = np.array(known)
-        # The mean pose (x, y, heading) of each state, and from it to each tag: (detection, x y,
-        # state).
-        pose = np.asarray(centres) + fields[MEAN]
-        delta = known[:, :2, None] - pose[:2]
+        count = len(known)
+        n = fields.shape[1]
+        # The mean pose (x, y, heading) of each state, and from it to each tag: (state,
+        # detection, x y).
+        pose = (np.asarray(centres) + fields[MEAN]).T
+        delta = known[:, :2] - pose[:, None, :2]
         # A state within half a cell of a tag (where no robot can be) is scored as if half a
         # cell away: its bearing's gradient stays finite.
-        square = np.maximum(np.add.reduce(delta * delta, axis=1), self.closest)
+        square = np.maximum(np.add.reduce(delta * delta, axis=2), self.closest)
         distance = np.sqrt(square)
-        innovations = np.empty((len(known), 2, fields.shape[1]))
-        innovations[:, 0] = np.hypot(known[:, 2:3], known[:, 3:4]) - distance
-        bearing = (np.arctan2(known[:, 3:4], known[:, 2:3]) - np.arctan2(delta[:, 1], delta[:, 0])
-                   + pose[2])
-        innovations[:, 1] = bearing - np.rint(bearing * (0.5 / math.pi)) * (2.0 * math.pi)
-        # Gradients (detection, range or bearing, x y theta, state): the range's -delta / r,
+        # Innovations (state, detection, range or bearing).
+        innovations = np.empty((n, count, 2))
+        innovations[:, :, 0] = known[:, 2] - distance
+        bearing = known[:, 3] - np.arctan2(delta[:, :, 1], delta[:, :, 0]) + pose[:, 2:]
+        innovations[:, :, 1] = bearing - np.rint(bearing * (0.5 / math.pi)) * (2.0 * math.pi)
+        # Gradients (state, detection, range or bearing, x y theta): the range's -delta / r,
         # the bearing's (dy, -dx) / r^2 and -1.
-        gradients = np.zeros((len(known), 2, 3, fields.shape[1]))
-        gradients[:, 0, :2] = -delta / distance[:, None]
-        gradients[:, 1, :2] = delta[:, ::-1] * TURN / square[:, None]
-        gradients[:, 1, 2] = -1.0
-        prior = fields[MEAN].copy()
+        gradients = np.zeros((n, count, 2, 3))
+        gradients[:, :, 0, :2] = -delta / distance[:, :, None]
+        gradients[:, :, 1, :2] = delta[:, :, ::-1] * TURN / square[:, :, None]
+        gradients[:, :, 1, 2] = -1.0
+        cov = fields.T[:, FULL_ROWS]
+        moved = np.zeros((n, 3, 1))
+        # Per state, (mean step, covariance weight) of the detection's range g and bearing g.
+        steps = np.empty((n, 2, 2))
         out = None
-        for d in range(len(known)):
-            for kind in (0, 1):
-                gradient = gradients[d, kind]
-                innovation = innovations[d, kind]
-                if out is not None:
-                    innovation = innovation - np.add.reduce(gradient * (fields[MEAN] - prior),
-                                                            axis=0)
-                factor = self._factor(fields, gradient, innovation, self.noises[kind])
-                out = factor if out is None else out * factor
-        return out, len(known), len(detections) - len(known)
+        for d in range(count):
+            rows = gradients[:, d]
+            u = np.matmul(cov, rows.transpose(0, 2, 1))
+            a = np.matmul(rows, u)
+            across = a[:, 1, 0]
+            factor, steps[:, 0, 0], steps[:, 0, 1] = self._scalar(innovations[:, d, 0],
+                                                                  a[:, 0, 0], 0)
+            # k_r a_br: how much of u_r the range's update took out of the bearing's g.
+            taken = steps[:, 0, 1] * across
+            second, steps[:, 1, 0], steps[:, 1, 1] = self._scalar(
+                innovations[:, d, 1] - steps[:, 0, 0] * across, a[:, 1, 1] - taken * across, 1)
+            factor *= second
+            u[:, :, 1] -= taken[:, None] * u[:, :, 0]
+            move = np.matmul(u, steps[:, :, :1])
+            moved += move
+            if d + 1 < count:
+                innovations[:, d + 1:] -= np.matmul(gradients[:, d + 1:], move[:, None])[..., 0]
+            cov -= np.matmul(u * steps[:, None, :, 1], u.transpose(0, 2, 1))
+            out = factor if out is None else out * factor
+        fields[MEAN] += moved[:, :, 0].T
+        fields[COVARIANCE] = cov[:, P, Q].T
+        return out * self._scale ** count, count, len(detections) - count
 
     def _tag_cells(self, tag_id):
         """(the distance from every cell's centre of the grid to tag `tag_id`, the most the floor's
