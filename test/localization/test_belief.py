@@ -5,6 +5,7 @@ import pytest
 
 from lab4.localization.belief import COVARIANCE, FULL, MEAN, MT, MX, REBIN, SPLIT, W, Belief
 from lab4.localization.grid import Grid
+from scene import moments
 
 
 @pytest.fixture
@@ -24,23 +25,6 @@ def states(grid, index, weights, means=None, covariances=None, offset=0.0):
     if covariances is not None:
         fields[COVARIANCE] = np.asarray(covariances).reshape(6, n)
     return Belief(grid, index, fields, heading_offset=offset)
-
-
-def moments(belief):
-    """(total, mean (3,), covariance (3, 3)) of the whole mixture in world coordinates."""
-    x, y, theta = belief.poses()
-    w = belief.weights
-    total = float(w.sum())
-    # Headings taken within half a turn of their circular mean.
-    centre = math.atan2(float(np.dot(w, np.sin(theta))), float(np.dot(w, np.cos(theta))))
-    theta = centre + np.remainder(theta - centre + math.pi, 2.0 * math.pi) - math.pi
-    points = np.stack([x, y, theta])
-    mean = points @ w / total
-    spread = points - mean[:, None]
-    cov = (spread * w) @ spread.T / total
-    own = belief.fields[COVARIANCE][FULL]
-    cov += (own * w).sum(axis=2) / total
-    return total, mean, cov
 
 
 def test_a_gaussian_start_is_one_state_at_its_mean(grid):

@@ -6,6 +6,7 @@ import pytest
 from lab4.localization.belief import COVARIANCE, FULL, MT, Belief
 from lab4.localization.grid import Grid
 from lab4.localization.motion_model import MotionModel
+from scene import moments
 
 
 @pytest.fixture
@@ -16,22 +17,6 @@ def grid():
 def point(grid, x, y, theta, sigma_theta=0.0):
     """A belief of one state at world pose (x, y, theta), no position spread."""
     return Belief.gaussian(grid, (x, y, theta), 0.0, sigma_theta)
-
-
-def moments(belief):
-    """(total, mean (3,), covariance (3, 3)) of the whole belief, world coordinates."""
-    x, y, theta = belief.poses()
-    w = belief.weights
-    total = float(w.sum())
-    # Headings taken within half a turn of their circular mean.
-    centre = math.atan2(float(np.dot(w, np.sin(theta))), float(np.dot(w, np.cos(theta))))
-    theta = centre + np.remainder(theta - centre + math.pi, 2.0 * math.pi) - math.pi
-    points = np.stack([x, y, theta])
-    mean = points @ w / total
-    spread = points - mean[:, None]
-    own = (belief.fields[COVARIANCE][FULL] * w).sum(axis=2)
-    cov = ((spread * w) @ spread.T + own) / total
-    return total, mean, cov
 
 
 def drive(model, belief, dx, dy, dtheta=0.0):
