@@ -37,6 +37,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Task 1 from a second start (task1.test's own default is another one).
   add_rostest(test/rostest/task1.test ARGS start_cell:=19)
+  # ... and on the HamBot (maze.launch robot:=hambot task:=1).
+  add_rostest(test/rostest/task1.test ARGS robot:=hambot start_cell:=7)
   # Task 2 from a second start (task2.test's own default is cell 13).
   add_rostest(test/rostest/task2.test ARGS start_cell:=22)
 endif()

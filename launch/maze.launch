@@ -7,7 +7,7 @@
   <arg name="seed" default="0" doc="seeds the random start and all sensor noise"/>
   <arg name="rate" default="1" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="rviz" default="auto" doc="auto (only when DISPLAY is set) | true | false"/>
-  <arg name="robot" default="rosbot" doc="rosbot | hambot: the FAIRIS-Lite robot generation (the task controllers drive the rosbot)"/>
+  <arg name="robot" default="rosbot" doc="rosbot | hambot: the FAIRIS-Lite robot generation (the task controllers drive either)"/>
   <arg name="noise" default="" doc="sensor noise: default | noisy | {lidar_sigma: S, ...}; empty: config/maze.yaml's"/>
   <arg name="wait_for_controller" default="$(eval str(arg('task')) != 'none')"
        doc="true: the clock starts with the first step call (lockstep); default: true with a task"/>

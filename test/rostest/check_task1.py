@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""rostest: a Task 1 run through maze.launch covers all 25 cells without collisions, and every
-printed and published best cell is the cell the GPS is in (the run is watched by task_run)."""
+"""rostest: a Task 1 run through maze.launch (either robot generation) covers all 25 cells without
+collisions, and every printed and published best cell is the cell the GPS is in (the run is watched
+by task_run)."""
 import unittest
 
 import rospy
@@ -34,4 +35,5 @@ class TestTask1(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('check_task1')
-    rostest.rosrun('lab4', 'task1_run_cell%s' % rospy.get_param('~start_cell'), TestTask1)
+    rostest.rosrun('lab4', 'task1_run_%s_cell%s' % (rospy.get_param('~robot'), rospy.get_param('~start_cell')),
+                   TestTask1)

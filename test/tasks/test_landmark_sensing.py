@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from lab4.maze.robot_api import RecognizedObject
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import MazeSimulation
 from lab4.maze.world import StartPose, World, load_world
@@ -21,21 +22,24 @@ POSES = [(0.0, 0.0, math.radians(45)), (-2.0, 2.0, math.radians(-45)), (1.0, -1.
          (0.3, 1.2, math.radians(130))]
 
 
+@pytest.mark.parametrize('model', [ROSBOT, HAMBOT], ids=lambda m: m.name)
 @pytest.mark.parametrize('pose', POSES)
-def test_camera_and_lidar_distance_to_centre(task1, pose):
-    sim = MazeSimulation(task1, pose)
+def test_camera_and_lidar_distance_to_centre(task1, pose, model):
+    sim = MazeSimulation(task1, pose, model=model)
     objects = sim.recognitions()
     assert objects
     for obj in objects:
         index = match_landmark(obj.colors, task1.landmarks)
         mark = task1.landmarks[index]
         truth = math.hypot(mark.x - pose[0], mark.y - pose[1])
-        distance, bearing = camera_range_bearing(obj)
+        distance, bearing = camera_range_bearing(obj, model.lens_offset)
         assert distance == pytest.approx(truth, abs=1e-9)
         true_bearing = math.atan2(mark.y - pose[1], mark.x - pose[0]) - pose[2]
         assert math.remainder(bearing - true_bearing, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
-        # the lidar's 0.01 m depth resolution and 0.45 degree ray spacing
-        assert lidar_distance(sim.lidar(), bearing, mark.radius) == pytest.approx(truth, abs=0.015)
+        # the RosBot lidar's 0.01 m depth resolution and 0.45 degree ray spacing; the HamBot's rays
+        # are 1 degree apart: 6.4 m away one 1 degree off meets the 0.25 m cylinder 0.025 m further
+        tolerance = 0.015 if model is ROSBOT else 0.03
+        assert lidar_distance(sim.lidar(), bearing, mark.radius) == pytest.approx(truth, abs=tolerance)
 
 
 def test_match_landmark_by_colour(task1):
@@ -50,7 +54,7 @@ def _object(u, depth, colour):
 
 
 def test_scan_keeps_the_most_central_sighting(task1):
-    scan = LandmarkScan(task1.landmarks)
+    scan = LandmarkScan(task1.landmarks, ROSBOT)
     scan.add([_object(600, 3.0, (1, 0, 0)), _object(100, 9.0, (0.5, 0.5, 0.5))])
     scan.add([_object(330, 2.0, (1, 0, 0))])
     scan.add([_object(500, 1.0, (1, 0, 0))])
@@ -62,21 +66,24 @@ def test_scan_keeps_the_most_central_sighting(task1):
 
 def test_scan_rejects_unknown_source(task1):
     with pytest.raises(ValueError):
-        LandmarkScan(task1.landmarks, source='sonar')
+        LandmarkScan(task1.landmarks, ROSBOT, source='sonar')
 
 
 def test_rotation_to_see(task1):
     # From the centre facing east the four corner landmarks are at 45, 135, 225 and 315 degrees.
-    ccw = rotation_to_see((0.0, 0.0), 0.0, task1.landmarks)
-    cw = rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, sign=-1.0)
-    half = math.degrees(0.5 * 1.04 + math.asin(0.25 / math.hypot(2.5, 2.5)))
+    fov = 1.04
+    ccw = rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, fov)
+    cw = rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, fov, sign=-1.0)
+    half = math.degrees(0.5 * fov + math.asin(0.25 / math.hypot(2.5, 2.5)))
     assert ccw == pytest.approx(315.0 - 360.0 + 360.0 - half)
     assert cw == pytest.approx(ccw)
     # Only red (NE, at 45 degrees) left: already in view facing 40, 11 degrees short facing 0.
-    assert rotation_to_see((0.0, 0.0), 40.0, task1.landmarks, skip=(0, 2, 3)) == 0.0
-    assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, skip=(0, 2, 3)) == pytest.approx(45.0 - half)
+    assert rotation_to_see((0.0, 0.0), 40.0, task1.landmarks, fov, skip=(0, 2, 3)) == 0.0
+    assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, fov, skip=(0, 2, 3)) == pytest.approx(45.0 - half)
     # Seen landmarks do not count: without red (the last clockwise) it needs less.
-    assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, skip=(1,), sign=-1.0) == pytest.approx(225.0 - half)
+    assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, fov, skip=(1,), sign=-1.0) == pytest.approx(225.0 - half)
+    # A narrower camera (the HamBot's 0.785 rad) must turn further.
+    assert rotation_to_see((0.0, 0.0), 0.0, task1.landmarks, 0.785) > ccw
 
 
 @pytest.mark.parametrize('sign', [1.0, -1.0])

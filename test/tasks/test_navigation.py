@@ -2,6 +2,7 @@ import math
 
 import pytest
 
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import MazeSimulation
 from lab4.maze.world import load_world
@@ -14,9 +15,12 @@ def task1():
     return load_world('task1')
 
 
-def robot_in(world, cell, theta=math.pi / 2, noise='default', seed=0, max_time=None):
+def robot_in(world, cell, theta=math.pi / 2, noise='default', seed=0, max_time=None, model=ROSBOT):
     x, y = world.cell_center(cell)
-    return SimRobot(MazeSimulation(world, (x, y, theta), seed=seed, noise=noise, max_time=max_time))
+    return SimRobot(MazeSimulation(world, (x, y, theta), seed=seed, noise=noise, max_time=max_time, model=model))
+
+
+BOTH = pytest.mark.parametrize('model', [ROSBOT, HAMBOT], ids=lambda m: m.name)
 
 
 def test_angles():
@@ -27,9 +31,10 @@ def test_angles():
         direction_heading('up')
 
 
+@BOTH
 @pytest.mark.parametrize('direction,target', [('N', 8), ('E', 14), ('S', 18), ('W', 12)])
-def test_move_ends_centred_in_the_neighbour(task1, direction, target):
-    robot = robot_in(task1, 13)
+def test_move_ends_centred_in_the_neighbour(task1, direction, target, model):
+    robot = robot_in(task1, 13, model=model)
     nav = CellNavigator(robot)
     nav.move(direction)
     x, y = robot.sim.x, robot.sim.y
@@ -103,8 +108,17 @@ def test_end_of_simulation_raises(task1):
         nav.move('N')
 
 
-def test_heading_tracker_follows_the_encoders_and_the_compass(task1):
-    robot = robot_in(task1, 13, theta=math.radians(90.3))
+def test_the_navigator_takes_the_robots_limits(task1):
+    nav = CellNavigator(robot_in(task1, 13, model=HAMBOT))
+    assert nav.max_wheel == HAMBOT.max_wheel_velocity == 20.0
+    assert nav.clearance == pytest.approx(HAMBOT.footprint_radius + 0.13)
+    assert CellNavigator(robot_in(task1, 13)).max_wheel == ROSBOT.max_wheel_velocity
+
+
+@BOTH
+def test_heading_tracker_follows_the_encoders_and_the_compass(task1, model):
+    # The RosBot's four encoders, two a side, or the HamBot's two, each with its own radius and axle.
+    robot = robot_in(task1, 13, theta=math.radians(90.3), model=model)
     tracker = HeadingTracker(robot, gain=0.25)
     assert tracker.heading == 90.0
     robot.set_left_motors_velocity(-5.0)

@@ -2,6 +2,7 @@ import math
 
 import pytest
 
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import MazeSimulation
 from lab4.maze.world import Wall, World, load_world
@@ -29,9 +30,10 @@ class Collect(TaskReport):
         self.finished = result
 
 
-def run(world, cell, noise='default', seed=0, robot_type=SimRobot, settings=Task1Settings()):
+def run(world, cell, noise='default', seed=0, robot_type=SimRobot, settings=Task1Settings(), model=ROSBOT):
     x, y = world.cell_center(cell)
-    robot = robot_type(MazeSimulation(world, (x, y, math.pi / 2), seed=seed, noise=noise, max_time=600))
+    robot = robot_type(MazeSimulation(world, (x, y, math.pi / 2), seed=seed, noise=noise, max_time=600,
+                                      model=model))
     report = Collect()
     return Task1Controller(robot, world, report, settings).run(), report
 
@@ -49,6 +51,15 @@ def test_full_run_covers_every_cell_correctly(task1, cell):
     assert report.entries == result.entries and report.finished is result
     assert report.lines[-1] == result.final_line()
     assert report.lines[-1].startswith('TASK 1 FINISHED: 25/25 cells, 0 collisions')
+
+
+@pytest.mark.parametrize('name, cell', [('task1', 2), ('task1', 13), ('task1_walls', 7)])
+def test_the_hambot_covers_every_cell_correctly_at_its_own_speeds(name, cell, caplog):
+    # Its 2 wheels, 0.045 m radius, 0.184 m axle, 20 rad/s cap, 360-ray lidar and narrower camera.
+    result, _ = run(load_world(name), cell, model=HAMBOT)
+    assert result.finished and result.covered_cells == 25 and result.collisions == 0
+    assert all(e.best_cells == [e.gps_cell] for e in result.entries)
+    assert not [r for r in caplog.records if 'clamped' in r.getMessage()]   # never beyond 20 rad/s
 
 
 def test_noisy_run_with_lidar_distances(task1):

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.world import World, load_world, parse_fairis_xml
 from lab4.tasks.log import TaskReport
@@ -20,8 +21,8 @@ class Collect(TaskReport):
         self.entries.append(entry)
 
 
-def run(world='task2', start='cell:13', noise='default', seed=0):
-    robot = SimRobot.from_world(world, start=start, noise=noise, seed=seed)
+def run(world='task2', start='cell:13', noise='default', seed=0, model=ROSBOT):
+    robot = SimRobot.from_world(world, start=start, noise=noise, seed=seed, model=model)
     report = Collect()
     result = Task2Controller(robot, robot.sim.world, report).run()
     return robot, report, result
@@ -41,6 +42,16 @@ def test_full_run_localizes_without_collisions(start):
     assert report.lines[-1].startswith('TASK 2 FINISHED: %d distinct cells, 0 collisions, filter converged to cell %d'
                                        % (result.distinct_cells, truth[-1]))
     assert report.entries == result.entries
+
+
+@pytest.mark.parametrize('start', [1, 13, 22])
+def test_the_hambot_localizes_without_collisions_at_its_own_speeds(start, caplog):
+    robot, _, result = run(start='cell:%d' % start, model=HAMBOT)
+    truth = [e.gps_cell for e in result.entries]
+    assert result.finished and len(set(truth)) >= 15 and result.collisions == 0
+    assert all(e.gps_cell in e.measurement_best for e in result.entries)
+    assert result.converged_entry is not None and result.entries[-1].posterior_best == [truth[-1]]
+    assert not [r for r in caplog.records if 'clamped' in r.getMessage()]   # never beyond 20 rad/s
 
 
 def test_relative_map_agrees_with_the_true_cells():

@@ -1,5 +1,6 @@
 import numpy as np
 
+from lab4.maze.robots import ROSBOT
 from lab4.maze.world import load_world
 from lab4.tasks.landmark_model import cell_landmark_distances, landmark_visibility, walk_likelihood
 from lab4.tasks.walk_belief import WalkBelief
@@ -7,7 +8,7 @@ from lab4.tasks.walk_belief import WalkBelief
 
 def test_moves_between_entries_single_out_cells_one_entry_cannot():
     world = load_world('task2_landmarks')     # the three inner corridors see no landmark
-    visible = landmark_visibility(world)
+    visible = landmark_visibility(world, ROSBOT.lens_offset)
     assert not visible[[6, 7, 8, 11, 12, 13, 16, 17, 18]].any() and visible.any(axis=1).sum() == 16
     distances = cell_landmark_distances(world)
 
@@ -38,7 +39,7 @@ def test_a_move_through_a_wall_ends_a_hypothesis_and_an_impossible_one_keeps_the
 
 def test_walk_likelihood_bounds_what_one_bad_reading_costs():
     world = load_world('task1')
-    visible = landmark_visibility(world)
+    visible = landmark_visibility(world, ROSBOT.lens_offset)
     assert visible.all()                      # open arena: every landmark from every cell
     distances = cell_landmark_distances(world)
     good = distances[12].copy()

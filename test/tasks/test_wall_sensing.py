@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from lab4.maze.robot_api import LIDAR_RAYS
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.world import DIRECTIONS, wall_string
 from lab4.tasks.wall_sensing import direction_rays, observe_walls, wall_threshold
@@ -13,9 +14,10 @@ def read_at(robot, x, y, theta):
     return observe_walls(robot.get_lidar_range_image(), robot.get_compass_reading(), 1.0)
 
 
+@pytest.mark.parametrize('model', [ROSBOT, HAMBOT], ids=lambda m: m.name)
 @pytest.mark.parametrize('heading_deg', [0, 90, 180, 270])
-def test_observed_walls_equal_the_wall_table_at_every_cell_of_maze8(heading_deg):
-    robot = SimRobot.from_world('task2', start='cell:1')
+def test_observed_walls_equal_the_wall_table_at_every_cell_of_maze8(heading_deg, model):
+    robot = SimRobot.from_world('task2', start='cell:1', model=model)
     world = robot.sim.world
     for cell in range(1, world.n_cells + 1):
         obs = read_at(robot, *world.cell_center(cell), theta=np.radians(heading_deg))
@@ -44,12 +46,16 @@ def test_noisy_lidar_still_reads_the_walls():
 
 def test_direction_rays_follow_the_compass():
     # Facing east (0 degrees) the forward ray 400 points east and the left ray 200 north.
-    rays = direction_rays(0.0)
+    rays = direction_rays(0.0, LIDAR_RAYS)
     assert 400 in rays['E'] and 200 in rays['N'] and 600 in rays['S']
     assert 0 in rays['W'] and LIDAR_RAYS - 1 in rays['W']
     # Facing north the forward ray points north.
-    assert 400 in direction_rays(90.0)['N']
-    assert all(len(r) >= 15 for r in direction_rays(123.0).values())
+    assert 400 in direction_rays(90.0, LIDAR_RAYS)['N']
+    assert all(len(r) >= 15 for r in direction_rays(123.0, LIDAR_RAYS).values())
+    # The HamBot's 360 rays: 180 forward, 90 left, 270 right, 0 backwards.
+    rays = direction_rays(0.0, HAMBOT.lidar_rays)
+    assert 180 in rays['E'] and 90 in rays['N'] and 270 in rays['S'] and 0 in rays['W']
+    assert all(len(r) >= 7 for r in direction_rays(123.0, HAMBOT.lidar_rays).values())
 
 
 def test_threshold_and_missing_returns():

@@ -3,23 +3,26 @@
 The controller is deliberately simple but reads the lidar every step, as real controllers do:
 drive ahead, and when the wall in front is near, spin in place until the way is clear.
 """
+import math
 import time
 
 import numpy as np
 
+from lab4.maze.robot_api import lidar_rays_toward
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import STEP_SECONDS
 
-FRONT_RAYS = slice(300, 501)    # about +-45 degrees around forward (ray 400)
-SPEED = 20.0                    # rad/s
+FRONT_HALF_WIDTH = math.pi / 4  # rad: the rays within 45 degrees of forward, in the robot's lidar layout
+SPEED = 20.0                    # rad/s, within either generation's maximum
 
 
 def wander(robot, sim_seconds):
     """Drive `robot` (any FairisRobot) for `sim_seconds`; returns (steps, collisions)."""
     steps = 0
     turning = False
+    front_rays = lidar_rays_toward(0.0, FRONT_HALF_WIDTH, robot.model.lidar_rays)
     while robot.get_time() < sim_seconds:
-        front = np.min(robot.get_lidar_range_image()[FRONT_RAYS])
+        front = np.min(robot.get_lidar_range_image()[front_rays])
         turning = front < (0.5 if turning else 0.3)
         robot.set_left_motors_velocity(SPEED)
         robot.set_right_motors_velocity(-SPEED if turning else SPEED)

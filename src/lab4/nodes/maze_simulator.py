@@ -59,9 +59,6 @@ class MazeSimNode(object):
             model = robot_model(rospy.get_param('~robot', 'rosbot'))
         except ValueError as err:
             raise MazeError(str(err))
-        if task != 'none' and model.name != 'rosbot':
-            raise MazeError('the task %s controller drives the RosBot; use robot:=rosbot with task:=%s '
-                            '(a %s controller of your own runs with rosrun lab4 fairis)' % (task, task, model.label))
         self.world = load_world(user_world(rospy.get_param('~world', '') or default_world(task)))
         seed = typed_param('seed', 0)
         if seed < 0:

@@ -1,9 +1,10 @@
 """Run a maze task from many starts in one process on the in-process simulator (no roslaunch).
 
     rosrun lab4 task_batch --task 1 --world NAME|PATH [--starts all|N,M,..] [--noise default|noisy]
-                           [--seed S] [--csv OUT] [--jobs J]
+                           [--seed S] [--csv OUT] [--jobs J] [--robot rosbot|hambot]
 
-Starts are numbered 1.. in the world's start list (the course mazes list one per cell, in cell
+The robot is the RosBot unless --robot names the other generation (lab4.maze.robots); the
+controllers take its geometry and sensors from it. Starts are numbered 1.. in the world's start list (the course mazes list one per cell, in cell
 order, so start N is in cell N). Run k uses seed S + N, so a run repeats exactly on its own, and
 the runs go to J worker processes (default: one per core) whose rows come back in start order: the
 output is the same, byte for byte, whatever J is. Prints
@@ -23,6 +24,7 @@ import numpy as np
 
 from lab4.common.command_line import Parser, non_negative_int, positive_int
 from lab4.common.live_csv import LiveCsv
+from lab4.maze.robots import ROBOTS, ROSBOT, robot_model
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
 from lab4.maze.world import MazeError, check_start, default_world, load_world
@@ -97,32 +99,36 @@ def format_table(columns, rows):
     return lines
 
 
-def start_poses(world, numbers):
-    """[(number, pose)] of the 1-based start numbers, each checked as maze.launch checks its start."""
-    return [(n, check_start(world, world.start(n - 1), need_cell=True)) for n in numbers]
+def start_poses(world, numbers, model=ROSBOT):
+    """[(number, pose)] of the 1-based start numbers, each checked as maze.launch checks its start
+    for a robot of generation `model`."""
+    return [(n, check_start(world, world.start(n - 1), need_cell=True, radius=model.footprint_radius))
+            for n in numbers]
 
 
-def run_one(task, world, number, pose, noise, seed):
-    """(row dict, wall seconds) of one run from start `number` at `pose`, seeded seed + number."""
-    robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise, max_time=MAX_SIM_TIME))
+def run_one(task, world, number, pose, noise, seed, model):
+    """(row dict, wall seconds) of one run of a `model` robot from start `number` at `pose`, seeded
+    seed + number."""
+    robot = SimRobot(MazeSimulation(world, pose, seed=seed + number, noise=noise, max_time=MAX_SIM_TIME,
+                                    model=model))
     began = time.time()
     row = {'start_cell': world.cell_at(pose.x, pose.y)}
     row.update(task.run(robot, world))
     return row, time.time() - began
 
 
-_WORKER = {}        # a worker process's batch: task, world, noise, seed
+_WORKER = {}        # a worker process's batch: task, world, noise, seed, model
 
 
-def _start_worker(task, world, noise, seed):
+def _start_worker(task, world, noise, seed, model):
     # Ctrl-C is the parent's to handle: it stops the pool and keeps the finished rows.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _WORKER.update(task=task, world=world, noise=noise, seed=seed)
+    _WORKER.update(task=task, world=world, noise=noise, seed=seed, model=model)
 
 
 def _run_in_worker(start):
     w = _WORKER
-    return run_one(w['task'], w['world'], start[0], start[1], w['noise'], w['seed'])
+    return run_one(w['task'], w['world'], start[0], start[1], w['noise'], w['seed'], w['model'])
 
 
 def default_jobs():
@@ -130,18 +136,18 @@ def default_jobs():
     return len(os.sched_getaffinity(0))
 
 
-def run_batch(task, world, starts, noise, seed, progress=None, on_row=None, jobs=1):
-    """Row dicts of one run per (start number, pose) of `starts`, in that order; on_row(row) as
-    each comes in. With jobs > 1 the runs go to that many worker processes."""
+def run_batch(task, world, starts, noise, seed, progress=None, on_row=None, jobs=1, model=ROSBOT):
+    """Row dicts of one run of a `model` robot per (start number, pose) of `starts`, in that order;
+    on_row(row) as each comes in. With jobs > 1 the runs go to that many worker processes."""
     pool = None
     if jobs > 1 and len(starts) > 1:
         # Spawned, not forked: a fork of a process with threads (rospy's, a test runner's) can
         # inherit a lock held by one of them and hang.
         pool = multiprocessing.get_context('spawn').Pool(min(jobs, len(starts)), _start_worker,
-                                                         (task, world, noise, seed))
+                                                         (task, world, noise, seed, model))
         results = pool.imap(_run_in_worker, starts)
     else:
-        results = (run_one(task, world, number, pose, noise, seed) for number, pose in starts)
+        results = (run_one(task, world, number, pose, noise, seed, model) for number, pose in starts)
     rows = []
     try:
         for k, ((number, _), (row, wall)) in enumerate(zip(starts, results), 1):
@@ -170,18 +176,21 @@ def main(argv=None):
     parser.add_argument('--csv', help='write the table as CSV here too')
     parser.add_argument('--jobs', type=positive_int, default=default_jobs(),
                         help='worker processes (default: %d, the cores here); the output is the same for any' % default_jobs())
+    parser.add_argument('--robot', default='rosbot', help='robot generation: %s (default rosbot)'
+                        % ', '.join(sorted(ROBOTS)))
     args = parser.parse_args(argv)
     if args.task not in TASKS:
         parser.error('unknown task %r (tasks: %s)' % (args.task, ', '.join(sorted(TASKS))))
     try:
         noise_parameters(args.noise)
+        model = robot_model(args.robot)
     except ValueError as err:
         parser.error(str(err))
     task = TASKS[args.task]
     try:
         world = load_world(args.world or default_world(args.task))
         world.require_starts()
-        starts = start_poses(world, parse_starts(args.starts, len(world.starts)))
+        starts = start_poses(world, parse_starts(args.starts, len(world.starts)), model)
         # Written as the runs end, so an interrupted batch leaves every finished run's row.
         out = LiveCsv(args.csv, task.columns, what='batch CSV') if args.csv else None
     except (MazeError, OSError) as err:
@@ -195,7 +204,7 @@ def main(argv=None):
     try:
         rows = run_batch(task, world, starts, args.noise, args.seed,
                          progress=lambda text: print(text, file=sys.stderr, flush=True), on_row=on_row,
-                         jobs=args.jobs)
+                         jobs=args.jobs, model=model)
     except ValueError as err:      # a world the task cannot run in (e.g. no landmarks for Task 1)
         parser.error(str(err))
     except KeyboardInterrupt:

@@ -17,7 +17,6 @@ import math
 
 import numpy as np
 
-from lab4.maze.camera import LENS_OFFSET
 from lab4.maze.ray_casting import segments_clear, wall_edges
 
 DEFAULT_SIGMA = 1.0
@@ -40,9 +39,9 @@ def cell_landmark_distances(world):
     return np.linalg.norm(centers[:, np.newaxis, :] - marks[np.newaxis, :, :], axis=2)
 
 
-def landmark_visibility(world, lens_offset=LENS_OFFSET):
-    """(n_cells, n_landmarks) bool: the camera of a robot spinning at the cell centre sees the
-    landmark, i.e. nothing blocks the line from the lens, turned towards the landmark, to the
+def landmark_visibility(world, lens_offset):
+    """(n_cells, n_landmarks) bool: the camera, `lens_offset` m ahead of the centre, of a robot
+    spinning at the cell centre sees the landmark, i.e. nothing blocks the line from the lens, turned towards the landmark, to the
     cylinder's surface (the camera's own test, lab4.maze.camera)."""
     centers = world.cell_centers()[:, np.newaxis, :]                                   # (c, 1, 2)
     marks = np.array([(l.x, l.y) for l in world.landmarks], dtype=float).reshape(1, -1, 2)

@@ -1,21 +1,21 @@
 """Distances from the robot centre to the landmark cylinders' centres, gathered during a spin.
 
 Camera (the default): a recognised object's position is the cylinder's axis relative to the lens
-(x forward = horizontal depth to the axis, y left), and the lens sits LENS_OFFSET ahead of the robot
-centre on its forward axis, so the centre-to-centre distance is hypot(x + LENS_OFFSET, y). That is
+(x forward = horizontal depth to the axis, y left), and the lens sits the robot's lens_offset ahead of
+its centre on its forward axis, so the centre-to-centre distance is hypot(x + lens_offset, y). That is
 exact whatever the bearing, carries the colour that names the landmark, and is not touched by lidar
 noise. Lidar (optional): the ray from the robot centre towards the cylinder's centre meets its
 surface one radius short, so the distance is that ray's range + radius; the ray is the one at the
 bearing the camera reports (the lidar alone cannot tell the cylinders apart).
 
 While the robot spins, each landmark keeps the sighting nearest the image centre, the one a Webots
-camera measures best.
+camera measures best. The camera's width, field of view and lens offset are those of the robot's
+generation (robot.model, lab4.maze.robots).
 """
 import math
 
 import numpy as np
 
-from lab4.maze.camera import FIELD_OF_VIEW, IMAGE_WIDTH, LENS_OFFSET
 from lab4.maze.robot_api import lidar_median_range
 from lab4.tasks.navigation import angle_diff
 
@@ -32,9 +32,9 @@ def match_landmark(colors, landmarks, tolerance=COLOUR_TOLERANCE):
     return best if gaps[best] <= tolerance else None
 
 
-def camera_range_bearing(obj, lens_offset=LENS_OFFSET):
+def camera_range_bearing(obj, lens_offset):
     """(distance m, bearing rad CCW from forward) of a recognised cylinder's axis from the robot
-    centre."""
+    centre, the lens `lens_offset` m ahead of it."""
     forward, left = obj.position[0] + lens_offset, obj.position[1]
     return math.hypot(forward, left), math.atan2(left, forward)
 
@@ -44,9 +44,10 @@ def lidar_distance(ranges, bearing, radius, half_width_deg=1.0):
     return lidar_median_range(ranges, bearing, math.radians(half_width_deg)) + radius
 
 
-def rotation_to_see(position, heading, landmarks, skip=(), sign=1.0, fov=FIELD_OF_VIEW):
+def rotation_to_see(position, heading, landmarks, fov, skip=(), sign=1.0):
     """Degrees the robot at `position` (x, y), facing `heading` (deg), must turn in direction
-    `sign` (+1 CCW, -1 CW) until every landmark not in `skip` has come into the camera's view.
+    `sign` (+1 CCW, -1 CW) until every landmark not in `skip` has come into the view of a camera of
+    `fov` (rad, horizontal).
     Only for choosing which way to spin: the spin itself stops on what the camera reports."""
     need = 0.0
     for index, mark in enumerate(landmarks):
@@ -61,12 +62,14 @@ def rotation_to_see(position, heading, landmarks, skip=(), sign=1.0, fov=FIELD_O
 
 
 class LandmarkScan(object):
-    """Landmark distances from the recognitions (and lidar scans) of one spin in a cell."""
+    """Landmark distances from the recognitions (and lidar scans) of one spin in a cell, by the
+    camera of robot generation `model` (a lab4.maze.robots.RobotModel)."""
 
-    def __init__(self, landmarks, source='camera', image_width=IMAGE_WIDTH):
+    def __init__(self, landmarks, model, source='camera'):
         if source not in SOURCES:
             raise ValueError('unknown distance source %r (expected one of %s)' % (source, ', '.join(SOURCES)))
-        self.landmarks, self.source, self.image_width = list(landmarks), source, image_width
+        self.landmarks, self.source = list(landmarks), source
+        self.image_width, self.lens_offset = model.camera_width, model.lens_offset
         self._best = {}         # landmark index -> (pixels off the image centre, distance)
         self.unmatched = 0      # recognitions whose colour fits no landmark
 
@@ -80,7 +83,7 @@ class LandmarkScan(object):
             off = abs(obj.position_on_image[0] - 0.5 * self.image_width)
             if index in self._best and self._best[index][0] <= off:
                 continue
-            distance, bearing = camera_range_bearing(obj)
+            distance, bearing = camera_range_bearing(obj, self.lens_offset)
             if self.source == 'lidar':
                 distance = lidar_distance(ranges, bearing, self.landmarks[index].radius)
                 if not math.isfinite(distance):
@@ -108,7 +111,7 @@ def spin_scan(robot, navigator, landmarks, source='camera', spin_sign=lambda see
     stands and, unless that is every landmark, during one full turn in place by `navigator` (a
     CellNavigator) that stops as soon as it is; spin_sign(seen landmark indices) gives the turn's
     direction (+1 CCW, -1 CW). No turn without landmarks."""
-    scan = LandmarkScan(landmarks, source)
+    scan = LandmarkScan(landmarks, robot.model, source)
     lidar = source == 'lidar'
 
     def look(_nav=None):

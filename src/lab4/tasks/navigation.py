@@ -20,7 +20,7 @@ from collections import namedtuple
 import numpy as np
 
 from lab4.maze.drive import wheel_velocities
-from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS, lidar_median_range
+from lab4.maze.robot_api import lidar_median_range
 from lab4.maze.world import DEFAULT_WALL_WIDTH
 
 # Compass heading (degrees, 0 east, counter-clockwise) of each grid direction.
@@ -36,7 +36,7 @@ class BlockedMove(Exception):
 
 
 MotionParams = namedtuple('MotionParams', (
-    'max_wheel',        # rad/s, wheel speed cap (FAIRIS clamps at 26)
+    'max_wheel',        # rad/s, wheel speed cap; None: the robot's maximum (FAIRIS clamps there)
     'linear_decel',     # m/s^2 of the braking ramp at the end of a drive
     'angular_decel',    # rad/s^2 of the braking ramp at the end of a turn
     'heading_gain',     # 1/s, turn rate per radian of heading error while driving
@@ -45,12 +45,12 @@ MotionParams = namedtuple('MotionParams', (
     'snap_window',      # m, the forward lidar may set the remaining distance within this of the end
     'snap_tolerance',   # m, ... when it agrees with the encoders this well
     'front_half_width', # deg, rays either side of the travel direction for the forward range
-    'clearance',        # m, free range a drive needs beyond its end (robot radius 0.12 + margin)
+    'clearance',        # m, free range a drive needs beyond its end: the robot's footprint radius + this
 ))
-DEFAULT_MOTION = MotionParams(max_wheel=MAX_MOTOR_VELOCITY, linear_decel=4.0, angular_decel=60.0,
+DEFAULT_MOTION = MotionParams(max_wheel=None, linear_decel=4.0, angular_decel=60.0,
                               heading_gain=8.0, turn_tolerance=0.25, compass_gain=0.25,
                               snap_window=0.6, snap_tolerance=0.2, front_half_width=2.0,
-                              clearance=0.25)
+                              clearance=0.13)
 
 
 def angle_diff(a, b):
@@ -76,6 +76,9 @@ def nearest_direction(heading):
 class HeadingTracker(object):
     """Heading and distance travelled from the encoders, the heading anchored to the compass.
 
+    The robot's generation (robot.model) says which encoders are on which side; a side moves at the
+    mean of its wheels, and the wheel radius and axle length are the robot's.
+
     Each step the heading moves by the encoders' rotation and then a `gain` share of the way to the
     compass reading. Compass rounding averages out while turning; a compass reading error of sigma
     leaves about sigma * sqrt(gain / (2 - gain)) in the estimate.
@@ -83,19 +86,25 @@ class HeadingTracker(object):
 
     def __init__(self, robot, gain=DEFAULT_MOTION.compass_gain):
         self.robot, self.gain = robot, gain
+        left = robot.model.side_mask()
+        self._left, self._right = np.flatnonzero(left).tolist(), np.flatnonzero(~left).tolist()
         self._last = robot.get_encoder_readings()
         self.heading = float(robot.get_compass_reading())
         self.distance = 0.0     # m, forward travel of the robot centre since construction
 
     def update(self):
         enc = self.robot.get_encoder_readings()
-        left = 0.5 * ((enc[0] - self._last[0]) + (enc[2] - self._last[2])) * WHEEL_RADIUS
-        right = 0.5 * ((enc[1] - self._last[1]) + (enc[3] - self._last[3])) * WHEEL_RADIUS
+        left = self._side_turn(enc, self._left) * self.robot.wheel_radius
+        right = self._side_turn(enc, self._right) * self.robot.wheel_radius
         self._last = enc
         self.distance += 0.5 * (left + right)
-        predicted = self.heading + math.degrees((right - left) / AXLE_LENGTH)
+        predicted = self.heading + math.degrees((right - left) / self.robot.axle_length)
         error = angle_diff(float(self.robot.get_compass_reading()), predicted)
         self.heading = (predicted + self.gain * error) % 360.0
+
+    def _side_turn(self, enc, wheels):
+        """Mean angle (rad) the wheels of one side turned since the last update."""
+        return sum(enc[i] - self._last[i] for i in wheels) / len(wheels)
 
 
 class CellNavigator(object):
@@ -106,6 +115,9 @@ class CellNavigator(object):
         self.robot, self.cell_size, self.params = robot, float(cell_size), params
         self.lidar = lidar
         self.dt = robot.timestep / 1000.0
+        # The drive geometry and limits of the robot's generation.
+        self.max_wheel = robot.max_motor_velocity if params.max_wheel is None else params.max_wheel
+        self.clearance = robot.model.footprint_radius + params.clearance
         self.tracker = HeadingTracker(robot, params.compass_gain)
         # Distance from a cell centre to the face of a wall on that cell's edge.
         self.wall_face = 0.5 * self.cell_size - 0.5 * wall_width
@@ -122,9 +134,9 @@ class CellNavigator(object):
     # -- primitives ------------------------------------------------------------------------
     def step(self, left, right):
         """Command wheel speeds (rad/s, scaled to the cap keeping their ratio) for one step."""
-        cap = self.params.max_wheel
+        cap = self.max_wheel
         scale = max(1.0, abs(left) / cap, abs(right) / cap)
-        # Clip as well: the division can leave 26.000000001, which the robot clamps with a warning.
+        # Clip as well: the division can leave the cap + 1e-9, which the robot clamps with a warning.
         self.robot.set_left_motors_velocity(max(-cap, min(cap, left / scale)))
         self.robot.set_right_motors_velocity(max(-cap, min(cap, right / scale)))
         if self.robot.step(self.robot.timestep) == -1:
@@ -134,9 +146,13 @@ class CellNavigator(object):
     def stop(self):
         self.robot.stop()
 
+    def _wheels(self, linear, angular):
+        """(left, right) wheel speeds (rad/s) of the robot for a body velocity."""
+        return wheel_velocities(linear, angular, self.robot.wheel_radius, self.robot.axle_length)
+
     def _turn_rate(self, remaining_rad):
         """Signed turn rate (rad/s) for `remaining_rad` still to go: cap, ramp, land on it."""
-        max_rate = 2.0 * self.params.max_wheel * WHEEL_RADIUS / AXLE_LENGTH
+        max_rate = 2.0 * self.max_wheel * self.robot.wheel_radius / self.robot.axle_length
         rate = min(max_rate, math.sqrt(2.0 * self.params.angular_decel * abs(remaining_rad)),
                    abs(remaining_rad) / self.dt)
         return math.copysign(rate, remaining_rad)
@@ -149,7 +165,7 @@ class CellNavigator(object):
             remaining = math.radians(degrees - turned)
             rate = self._turn_rate(remaining)
             before = self.tracker.heading
-            self.step(*wheel_velocities(0.0, rate))
+            self.step(*self._wheels(0.0, rate))
             turned += angle_diff(self.tracker.heading, before)
             if on_step is not None and on_step(self):
                 break
@@ -171,9 +187,9 @@ class CellNavigator(object):
         lidar, raises BlockedMove, without moving, when the forward lidar sees an obstacle in the
         way (the controller's idea of where it is must be wrong)."""
         ahead = self.front_range() if self.lidar else math.inf
-        if ahead < distance + self.params.clearance:
+        if ahead < distance + self.clearance:
             raise BlockedMove('obstacle %.2f m ahead, drive needs %.2f m'
-                              % (ahead, distance + self.params.clearance))
+                              % (ahead, distance + self.clearance))
         start = self.tracker.distance
         target, fixes, passed = distance, [], 0
         while True:
@@ -186,9 +202,9 @@ class CellNavigator(object):
             remaining = target - travelled
             if remaining <= 1e-4:
                 break
-            speed = min(self.params.max_wheel * WHEEL_RADIUS,
+            speed = min(self.max_wheel * self.robot.wheel_radius,
                         math.sqrt(2.0 * self.params.linear_decel * remaining), remaining / self.dt)
-            self.step(*wheel_velocities(speed, self.params.heading_gain * self._heading_error()))
+            self.step(*self._wheels(speed, self.params.heading_gain * self._heading_error()))
             travelled = self.tracker.distance - start
             while on_cell is not None and (passed + 1) * self.cell_size <= travelled + 1e-6 \
                     and (passed + 1) * self.cell_size < distance - 0.5 * self.cell_size:

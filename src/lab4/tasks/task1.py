@@ -145,7 +145,7 @@ class Task1Controller(object):
         # Motion on encoders and compass only, as the lab asks: the lidar never ends a drive.
         self.navigator = CellNavigator(robot, world.cell_size, lidar=False)
         self.distances = cell_landmark_distances(world)
-        self.visible = landmark_visibility(world)
+        self.visible = landmark_visibility(world, robot.model.lens_offset)
         self.graph = CoverageGraph(world)
         self.names = landmark_names(world)
         self.belief = WalkBelief(world)
@@ -224,7 +224,7 @@ class Task1Controller(object):
         position = self.world.cell_center(expected_cell)
         cost = {}
         for sign in (1.0, -1.0):
-            turn = rotation_to_see(position, heading, self.world.landmarks, seen, sign)
+            turn = rotation_to_see(position, heading, self.world.landmarks, self.robot.model.camera_fov, seen, sign)
             after = heading + sign * turn
             cost[sign] = turn + (abs(angle_diff(HEADINGS[next_direction], after))
                                  if next_direction is not None else 0.0)
