@@ -37,8 +37,21 @@ def test_batch_two_starts(tmp_path, capsys):
     assert [l.split() for l in lines[1:3]] == [[r[c] for c in TASKS['1'].columns] for r in rows]
 
 
+def test_batch_on_the_hambot(tmp_path, capsys):
+    # Two workers: the robot generation reaches the worker processes as well.
+    argv = ['--task', '2', '--starts', '4,13', '--jobs', '2']
+    assert main(argv + ['--robot', 'hambot']) == 0
+    hambot = capsys.readouterr().out.splitlines()
+    assert hambot[-1].startswith('totals: 2 runs, >= 15 (or all reachable) cells on 2, collisions 0')
+    assert main(argv) == 0
+    rosbot = capsys.readouterr().out.splitlines()
+    # The same cells, at the HamBot's own (slower: 0.9 vs 1.12 m/s) speeds.
+    assert hambot[1:3] != rosbot[1:3] and [l.split()[0] for l in hambot[1:3]] == ['4', '13']
+
+
 @pytest.mark.parametrize('argv,message', [
     (['--task', '9'], "unknown task '9'"),
+    (['--task', '1', '--robot', 'tank'], "unknown robot 'tank'"),
     (['--task', '1', '--world', 'nowhere'], "unknown world 'nowhere'"),
     (['--task', '1', '--world', 'task2'], 'no landmarks'),
     (['--task', '1', '--starts', '0,3'], 'starts 1..25'),
