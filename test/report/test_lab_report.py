@@ -3,6 +3,7 @@ import os
 
 import pytest
 
+from lab4.maze.robots import HAMBOT
 from lab4.report.lab_report import main
 from lab4.tasks.batch import TASKS, run_batch, start_poses
 from lab4.maze.world import load_world
@@ -34,7 +35,8 @@ def test_report_folder(tmp_path, capsys):
 
 @pytest.mark.parametrize('argv,message', [
     (['--task', '3'], "unknown task '3'"),
-    (['--task', '1', '--world', 'task2'], 'has no landmarks')])
+    (['--task', '1', '--world', 'task2'], 'has no landmarks'),
+    (['--task', '2', '--robot', 'walle'], "unknown robot 'walle' (robots: hambot, rosbot)")])
 def test_bad_input(argv, message, capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(argv)
@@ -56,3 +58,16 @@ def test_task1_report_figure(tmp_path, capsys):
     assert (tmp_path / 'start1_cell4_positions.png').stat().st_size > 10000
     out = capsys.readouterr().out
     assert out.startswith('report: %s (1 start, ' % (tmp_path / 'report.md')) and ' entries, 0 wrong;' in out
+
+
+def test_hambot_report(tmp_path, capsys):
+    """--robot hambot: the page names the HamBot and its figures are task_batch --robot hambot's."""
+    assert main(['--task', '2', '--world', 'task2', '--starts', 'cell:13', '--robot', 'hambot',
+                 '--out', str(tmp_path)]) == 0
+    page = (tmp_path / 'report.md').read_text()
+    assert 'on the in-process simulator with the HamBot (`hambot`)' in page
+    world = load_world('task2')
+    rows = run_batch(TASKS['2'], world, start_poses(world, [13], HAMBOT), 'default', 0, model=HAMBOT)
+    assert '`%s`' % TASKS['2'].totals(rows) in page
+    with open(str(tmp_path / 'batch.csv'), newline='') as f:
+        assert float(next(csv.DictReader(f))['sim_time_s']) == rows[0]['sim_time_s']

@@ -4,8 +4,11 @@ import os
 import pytest
 from PIL import Image
 
+from lab4.maze.robots import HAMBOT, ROSBOT
+from lab4.maze.world import load_world
 from lab4.report import record_video
 from lab4.report.record_video import main
+from lab4.tasks.batch import TASKS, run_batch, start_poses
 
 
 def one_error_line(argv, capsys):
@@ -27,6 +30,8 @@ def one_error_line(argv, capsys):
     (['--task', '2', '--size', '641x360'], 'must be even'),
     (['--task', '2', '--out', 'video.avi'], 'must end in .mp4'),
     (['--task', '2', '--tags', 'x.csv'], '--tags: only with --bag'),
+    (['--task', '2', '--robot', 'walle'], "unknown robot 'walle' (robots: hambot, rosbot)"),
+    (['--bag', '--robot', 'hambot'], '--robot: only with --task'),
     ([], 'one of the arguments --task --bag is required'),
 ])
 def test_bad_input(argv, message, capsys):
@@ -57,3 +62,18 @@ def test_without_ffmpeg_the_default_is_a_gif(tmp_path, monkeypatch, capsys):
     assert out.startswith('video: %s: ' % (tmp_path / 'task2_video.gif'))
     gif = Image.open(str(tmp_path / 'task2_video.gif'))
     assert gif.size == (320, 180) and gif.n_frames > 3
+
+
+def test_hambot_video(tmp_path, capsys):
+    """--robot hambot records the HamBot's run: task_batch --robot hambot's, not the RosBot's."""
+    path = tmp_path / 'hambot.gif'
+    assert main(['--task', '2', '--starts', 'cell:13', '--robot', 'hambot', '--size', '320x180',
+                 '--fps', '2', '--speed', '10', '--out', str(path)]) == 0
+    out, err = capsys.readouterr()
+    assert out.startswith('video: %s: ' % path)
+    world = load_world('task2')
+    rows = {m: run_batch(TASKS['2'], world, start_poses(world, [13], m), 'default', 0, model=m)[0]
+            for m in (HAMBOT, ROSBOT)}
+    simulated = {m: ', %.1f s simulated: ' % row['sim_time_s'] for m, row in rows.items()}
+    assert simulated[HAMBOT] != simulated[ROSBOT]
+    assert simulated[HAMBOT] in err.splitlines()[0]

@@ -2,10 +2,11 @@
 import numpy as np
 import pytest
 
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.report.console_panel import render_panel
 from lab4.report.record_video import main
 from lab4.report.task_recording import TRACE_COLUMNS, plan_runs, record_runs
-from lab4.report.task_video import PANEL_MIN_FONT, FrameSpec, TaskVideo, entry_at, timeline
+from lab4.report.task_video import PANEL_MIN_FONT, FrameSpec, TaskJob, TaskVideo, entry_at, timeline
 from video_probe import decode, probe
 
 SIZE, FPS, SPEED = (640, 360), 4.0, 8.0
@@ -104,3 +105,12 @@ def test_collisions_are_marked_where_they_were_counted():
     red = np.array([0xe0, 0x31, 0x31])
     assert np.abs(colour(trace[199, t]) - red).max() > 60
     assert np.abs(colour(trace[-1, t]) - red).max() < 30
+
+
+def test_hambot_job():
+    """record_video --robot hambot: the HamBot runs, drawn at its own footprint, named on the cards."""
+    job = TaskJob('2', 'task2', 'cell:13', 0, 'default', 'hambot', lambda text: None)
+    assert job.plan.model is HAMBOT
+    job.prepare(SIZE, 10.0, 2.0)
+    assert job.video.maze.robot.radius == HAMBOT.footprint_radius != ROSBOT.footprint_radius
+    assert 'HamBot' in job.video.about

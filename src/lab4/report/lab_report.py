@@ -1,7 +1,7 @@
 """`rosrun lab4 report`: the figures and the Markdown page a lab report needs, for maze task runs.
 
     rosrun lab4 report --task 1|2 [--world NAME|XML] [--starts cell:3,cell:17|index:N,..|random:K]
-                       [--seed N] [--noise default|noisy] [--out DIR]
+                       [--seed N] [--noise default|noisy] [--robot rosbot|hambot] [--out DIR]
 
 Runs the task from each start as record_video does (lab4.report.task_recording: the same runs,
 lines and batch figures as task_batch) and writes into DIR (default task<N>_report here):
@@ -141,8 +141,9 @@ def write_report(folder, plan, runs, command):
                      '%s: %s, %d entries' % (name, count(len(runs), 'start'), len(errors)))
     page = ['# %s: %s' % (name, count(len(runs), 'start')), '',
             'Made by `%s`: the controllers of `maze.launch task:=%s` (lab4.tasks.task%s, default '
-            'settings) on the in-process simulator, start number N with seed %d + N, noise `%s`. '
-            'The GPS is read only for this comparison.' % (command, kind.number, kind.number, plan.seed, plan.noise),
+            'settings) on the in-process simulator with the %s (`%s`), start number N with seed %d + N, '
+            'noise `%s`. The GPS is read only for this comparison.'
+            % (command, kind.number, kind.number, plan.model.label, plan.model.name, plan.seed, plan.noise),
             '', '## Batch summary', '']
     page += markdown_table(task.columns, [[r[c] for c in task.columns] for r in rows])
     page += ['', '`%s`' % task.totals(rows), '', '## Discrepancy: how often, where and by how much '
@@ -171,7 +172,7 @@ def main(argv=None):
     parser.add_argument('--out', help='the report folder (default: task<N>_report here)')
     args = parser.parse_args(argv)
     try:
-        plan = plan_runs(args.task, args.world, args.starts, args.seed, args.noise)
+        plan = plan_runs(args.task, args.world, args.starts, args.seed, args.noise, args.robot)
         folder = args.out or 'task%s_report' % args.task
         make_folder(folder)
         runs = record_runs(plan, lambda text: print(text, file=sys.stderr, flush=True))

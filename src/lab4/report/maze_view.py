@@ -19,10 +19,11 @@ POINTS_PER_PIXEL = 0.72  # at the figures' 100 dpi
 
 
 class MazeView(object):
-    """The drawing of `world` in `ax` (equal aspect; the axes should be about square)."""
+    """The drawing of `world` in `ax` (equal aspect; the axes should be about square), the robot a
+    disc of `robot_radius` (m, its footprint)."""
 
-    def __init__(self, ax, world):
-        self.ax, self.world = ax, world
+    def __init__(self, ax, world, robot_radius=ROBOT_RADIUS):
+        self.ax, self.world, self.robot_radius = ax, world, robot_radius
         cs = world.cell_size
         x0, x1, y0, y1 = world.x_min, world.x_max, world.y_min, world.y_max
         ax.set_xlim(x0 - MARGIN, x1 + MARGIN)
@@ -54,7 +55,7 @@ class MazeView(object):
         self.trail = Line2D([], [], color='#1c7ed6', linewidth=1.8, zorder=5)
         self.collisions = Line2D([], [], linestyle='none', marker='x', color='#e03131',
                                  markersize=font(0.12, 6, 14), markeredgewidth=2.5, zorder=8)
-        self.robot = Circle((x0, y0), ROBOT_RADIUS, facecolor='#364fc7', edgecolor='white',
+        self.robot = Circle((x0, y0), robot_radius, facecolor='#364fc7', edgecolor='white',
                             linewidth=1.2, zorder=6)
         self.heading = Line2D([], [], color='white', linewidth=2.5, solid_capstyle='round', zorder=7)
         for artist in (self.trail, self.collisions, self.heading):
@@ -89,8 +90,8 @@ class MazeView(object):
         """The robot at pose (x, y, theta), its trail (n, 2) and collision points (m, 2)."""
         x, y, theta = pose
         self.robot.center = (x, y)
-        self.heading.set_data([x, x + 0.9 * ROBOT_RADIUS * np.cos(theta)],
-                              [y, y + 0.9 * ROBOT_RADIUS * np.sin(theta)])
+        self.heading.set_data([x, x + 0.9 * self.robot_radius * np.cos(theta)],
+                              [y, y + 0.9 * self.robot_radius * np.sin(theta)])
         trail = np.asarray(trail, dtype=float).reshape(-1, 2)
         self.trail.set_data(trail[:, 0], trail[:, 1])
         collisions = np.asarray(collisions, dtype=float).reshape(-1, 2)

@@ -1,13 +1,14 @@
 """`rosrun lab4 record_video`: maze task runs, or the grid filter over a bag, as one video.
 
     rosrun lab4 record_video --task 1|2 [--world NAME|XML] [--starts cell:3,cell:17|index:N,..|random:K|all]
-                             [--seed N] [--noise default|noisy] [--out FILE.mp4|.gif] [--speed S]
-                             [--fps F] [--size WxH]
+                             [--seed N] [--noise default|noisy] [--robot rosbot|hambot]
+                             [--out FILE.mp4|.gif] [--speed S] [--fps F] [--size WxH]
     rosrun lab4 record_video --bag [BAG] [--tags CSV] [--initial-pose known|unknown]
                              [--out FILE.mp4|.gif] [--speed S] [--fps F] [--size WxH]
 
 --task runs the task in-process from each start in turn (lab4.report.task_recording: the
-controllers of maze.launch over the in-process simulator) and renders lab4.report.task_video;
+controllers of maze.launch over the in-process simulator, with the RosBot or the --robot
+generation) and renders lab4.report.task_video;
 --bag runs the grid filter over the bag (lab4.report.bag_video). --speed is simulated (bag)
 seconds per video second (1: real time). MP4 is H.264 through ffmpeg; .gif is an animated GIF
 through Pillow, and the default when ffmpeg is missing (said in a line). Progress goes to stderr,
@@ -26,7 +27,7 @@ from lab4.report.task_video import TaskJob
 from lab4.report.video_file import VideoError, VideoFile, choose_output, ffmpeg_path, parse_size
 
 MAX_FPS = 60.0
-TASK_FLAGS, BAG_FLAGS = ('world', 'starts', 'seed', 'noise'), ('tags', 'initial_pose')
+TASK_FLAGS, BAG_FLAGS = ('world', 'starts', 'seed', 'noise', 'robot'), ('tags', 'initial_pose')
 
 
 def say(text):
@@ -65,7 +66,7 @@ def main(argv=None):
         size = parse_size(args.size)
         ffmpeg = ffmpeg_path()
         if args.task is not None:
-            job = TaskJob(args.task, args.world, args.starts, args.seed, args.noise, say)
+            job = TaskJob(args.task, args.world, args.starts, args.seed, args.noise, args.robot, say)
         else:
             job = BagJob(args.bag, args.tags, args.initial_pose, say)
         out, note = choose_output(args.out, job.default_stem, ffmpeg)

@@ -2,7 +2,8 @@
 entry, and the robot's true pose, GPS and collision count after every simulation step.
 
 The controllers are the ones maze.launch and task_batch run (lab4.tasks.task1 / task2, default
-settings, which are config/maze.yaml's) over the in-process SimRobot. Nothing in them changes: the
+settings, which are config/maze.yaml's) over the in-process SimRobot, with the RosBot or the
+generation --robot names (lab4.maze.robots). Nothing in them changes: the
 simulation under the robot is observed (a MazeSimulation whose step() also records) and their
 output goes to a TaskReport that keeps it. The run of start number N uses seed S + N and the same
 time limit as task_batch, so runs, lines and batch figures are task_batch's.
@@ -14,11 +15,13 @@ from operator import attrgetter
 import numpy as np
 
 from lab4.common.command_line import non_negative_int
+from lab4.maze.collision import ROBOT_RADIUS
+from lab4.maze.robots import robot_model
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
 from lab4.maze.world import MazeError, default_world, load_world, resolve_start
 from lab4.tasks import task1, task2
-from lab4.tasks.batch import MAX_SIM_TIME, TASKS as BATCH_TASKS, format_table, task1_row
+from lab4.tasks.batch import MAX_SIM_TIME, TASKS as BATCH_TASKS, add_robot_argument, format_table, task1_row
 from lab4.tasks.log import TaskReport
 
 TaskKind = namedtuple('TaskKind', [
@@ -105,8 +108,8 @@ class CapturedReport(TaskReport):
         self.result = result
 
 
-def parse_starts(world, text, seed):
-    """[(number, pose)] from --starts: 'cell:N,cell:M,..', 'index:N,..' (0-based, as maze.launch's
+def parse_starts(world, text, seed, radius=ROBOT_RADIUS):
+    """[(number, pose)] for a robot of footprint `radius` from --starts: 'cell:N,cell:M,..', 'index:N,..' (0-based, as maze.launch's
     start:=index:N), a mix of those, 'random:K' (K different starts of the world's list, drawn
     with `seed`) or 'all' (the list). MazeError with one line when a start is unknown or unusable."""
     text = str(text).strip()
@@ -127,16 +130,18 @@ def parse_starts(world, text, seed):
             raise MazeError('--starts must be cell:N,.., index:N,.., random:K or all, not %r' % text)
     starts = []
     for spec in specs:
-        pose = resolve_start(world, spec, np.random.default_rng(seed))
+        pose = resolve_start(world, spec, np.random.default_rng(seed), radius=radius)
         number = (world.starts.index(pose) + 1 if pose in world.starts
                   else world.cell_at(pose.x, pose.y))
         starts.append((number, pose))
     return starts
 
 
-def record_run(kind, world, number, pose, seed, noise):
-    """One run of the task from `pose` (start `number`) with seed `seed` + number; a Run."""
-    simulation = RecordingSimulation(world, pose, seed=seed + number, noise=noise, max_time=MAX_SIM_TIME)
+def record_run(kind, world, number, pose, seed, noise, model):
+    """One run of the task by a `model` robot from `pose` (start `number`) with seed `seed` +
+    number; a Run."""
+    simulation = RecordingSimulation(world, pose, seed=seed + number, noise=noise, max_time=MAX_SIM_TIME,
+                                     model=model)
     report = CapturedReport()
     result = kind.controller(SimRobot(simulation), world, report).run()
     cell = world.cell_at(pose.x, pose.y)
@@ -146,7 +151,7 @@ def record_run(kind, world, number, pose, seed, noise):
                np.array(simulation.samples, dtype=float))
 
 
-RunPlan = namedtuple('RunPlan', 'kind world starts seed noise')
+RunPlan = namedtuple('RunPlan', 'kind world starts seed noise model')     # model: the RobotModel
 
 
 def add_arguments(parser):
@@ -158,33 +163,35 @@ def add_arguments(parser):
                         help='base seed (start number N runs with seed + N, as task_batch)')
     parser.add_argument('--noise', default='default',
                         help='sensor noise profile: %s' % ', '.join(sorted(NOISE_PROFILES)))
+    add_robot_argument(parser)
 
 
-def plan_runs(task, world, starts, seed, noise):
+def plan_runs(task, world, starts, seed, noise, robot='rosbot'):
     """The RunPlan of those flags, checked before anything runs: MazeError with one line for an
-    unknown task, world, noise profile or start, or a world the task cannot use."""
+    unknown task, world, noise profile, robot or start, or a world the task cannot use."""
     if task not in KINDS:
         raise MazeError('unknown task %r (tasks: %s)' % (task, ', '.join(sorted(KINDS))))
     try:
         noise_parameters(noise)
+        model = robot_model(robot)
     except ValueError as err:
         raise MazeError(str(err))
     world = load_world(world or default_world(task))
     world.require_grid('Task %s' % task)       # before the starts, which may name cells
-    starts = parse_starts(world, starts, seed)
+    starts = parse_starts(world, starts, seed, model.footprint_radius)
     kind = KINDS[task]
     try:    # the controller checks the world it is given (Task 1 needs landmarks)
-        kind.controller(SimRobot(MazeSimulation(world, starts[0][1])), world)
+        kind.controller(SimRobot(MazeSimulation(world, starts[0][1], model=model)), world)
     except ValueError as err:
         raise MazeError(str(err))
-    return RunPlan(kind, world, starts, seed, noise)
+    return RunPlan(kind, world, starts, seed, noise, model)
 
 
 def record_runs(plan, progress=None):
     """A Run per start of the RunPlan; progress(text) after each."""
     runs = []
     for k, (number, pose) in enumerate(plan.starts, 1):
-        runs.append(record_run(plan.kind, plan.world, number, pose, plan.seed, plan.noise))
+        runs.append(record_run(plan.kind, plan.world, number, pose, plan.seed, plan.noise, plan.model))
         if progress:
             run = runs[-1]
             progress('[%d/%d] start %d (cell %d): %d entries, %.1f s simulated: %s'

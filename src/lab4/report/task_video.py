@@ -15,6 +15,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from lab4.maze.robots import ROSBOT
 from lab4.maze.world import MazeError
 from lab4.report.canvas import MONO, SANS, VideoCanvas
 from lab4.report.cards import card, count
@@ -54,15 +55,15 @@ def entry_at(run, time):
 
 
 class TaskVideo(object):
-    """Frames of the runs `runs` of task `kind` in `world`; `about` is the title card's line on
-    seed and noise."""
+    """Frames of the runs `runs` of task `kind` by a `model` robot in `world`; `about` is the title
+    card's line on seed and noise."""
 
-    def __init__(self, size, kind, world, runs, about, speed, fps):
+    def __init__(self, size, kind, world, runs, about, speed, fps, model=ROSBOT):
         self.size, self.kind, self.world, self.runs = size, kind, world, runs
         self.about, self.speed, self.fps = about, speed, fps
         self.canvas = c = VideoCanvas(size)
         self.title = c.text(20, 10, '', 21, family=SANS, weight='bold')
-        self.maze = MazeView(c.axes(10, 45, 620, 620), world)
+        self.maze = MazeView(c.axes(10, 45, 620, 620), world, model.footprint_radius)
         c.text(20, 672, 'shade: probability / the highest (value below the cell number)\noutline: '
                'estimated cell (green: the GPS cell, red: not)   blue: GPS trail   x: collision',
                12.5, family=SANS, color='#333333', linespacing=1.35)
@@ -169,8 +170,8 @@ class TaskJob(object):
 
     errors = (MazeError,)
 
-    def __init__(self, task, world, starts, seed, noise, say):
-        self.plan = plan_runs(task, world, starts, seed, noise)
+    def __init__(self, task, world, starts, seed, noise, robot, say):
+        self.plan = plan_runs(task, world, starts, seed, noise, robot)
         self.say = say
         self.default_stem = 'task%s_video' % task
 
@@ -178,7 +179,8 @@ class TaskJob(object):
         """Record the runs; a few words on what the video holds."""
         self.runs = record_runs(self.plan, self.say)
         self.video = TaskVideo(size, self.plan.kind, self.plan.world, self.runs,
-                               'noise %s' % self.plan.noise, speed, fps)
+                               '%s, noise %s' % (self.plan.model.label, self.plan.noise), speed, fps,
+                               self.plan.model)
         self.specs = timeline(self.runs, speed, fps)
         simulated = sum(run.result.sim_time for run in self.runs)
         return '%s, %.1f s simulated' % (count(len(self.runs), 'start'), simulated)

@@ -165,6 +165,12 @@ def run_batch(task, world, starts, noise, seed, progress=None, on_row=None, jobs
     return rows
 
 
+def add_robot_argument(parser):
+    """--robot NAME, the robot generation the runs use; check it with lab4.maze.robots.robot_model."""
+    parser.add_argument('--robot', default='rosbot', help='robot generation: %s (default rosbot)'
+                        % ', '.join(sorted(ROBOTS)))
+
+
 def main(argv=None):
     parser = Parser(prog='task_batch', description=__doc__.split('\n')[0])
     parser.add_argument('--task', required=True, help='task number: %s' % ', '.join(sorted(TASKS)))
@@ -176,8 +182,7 @@ def main(argv=None):
     parser.add_argument('--csv', help='write the table as CSV here too')
     parser.add_argument('--jobs', type=positive_int, default=default_jobs(),
                         help='worker processes (default: %d, the cores here); the output is the same for any' % default_jobs())
-    parser.add_argument('--robot', default='rosbot', help='robot generation: %s (default rosbot)'
-                        % ', '.join(sorted(ROBOTS)))
+    add_robot_argument(parser)
     args = parser.parse_args(argv)
     if args.task not in TASKS:
         parser.error('unknown task %r (tasks: %s)' % (args.task, ', '.join(sorted(TASKS))))
