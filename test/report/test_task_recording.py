@@ -3,6 +3,7 @@ import math
 import numpy as np
 import pytest
 
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.simulation import STEP_SECONDS
 from lab4.maze.world import MazeError, load_world
 from lab4.report.task_recording import (KINDS, TRACE_COLUMNS, batch_lines, parse_starts, plan_runs,
@@ -29,6 +30,14 @@ def test_parse_starts():
     assert drawn == parse_starts(world, 'random:4', 7)      # the seed decides
     assert drawn != parse_starts(world, 'random:4', 8)
     assert [n for n, _ in parse_starts(world, 'all', 0)] == list(range(1, 26))
+
+
+def test_parse_starts_checks_the_models_footprint():
+    world = load_world('task1')
+    assert parse_starts(world, 'index:2,index:16', 0, HAMBOT) == start_poses(world, [3, 17], HAMBOT)
+    wide = ROSBOT._replace(footprint_radius=0.6)        # wider than half a 1 m cell
+    with pytest.raises(MazeError, match=r'the robot is a disc of radius 0.6 m'):
+        parse_starts(world, 'cell:1', 0, wide)
 
 
 @pytest.mark.parametrize('text,message', [

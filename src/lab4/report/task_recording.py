@@ -15,8 +15,7 @@ from operator import attrgetter
 import numpy as np
 
 from lab4.common.command_line import non_negative_int
-from lab4.maze.collision import ROBOT_RADIUS
-from lab4.maze.robots import robot_model
+from lab4.maze.robots import ROSBOT, robot_model
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
 from lab4.maze.world import MazeError, default_world, load_world, resolve_start
@@ -108,10 +107,11 @@ class CapturedReport(TaskReport):
         self.result = result
 
 
-def parse_starts(world, text, seed, radius=ROBOT_RADIUS):
-    """[(number, pose)] for a robot of footprint `radius` from --starts: 'cell:N,cell:M,..', 'index:N,..' (0-based, as maze.launch's
-    start:=index:N), a mix of those, 'random:K' (K different starts of the world's list, drawn
-    with `seed`) or 'all' (the list). MazeError with one line when a start is unknown or unusable."""
+def parse_starts(world, text, seed, model=ROSBOT):
+    """[(number, pose)] for a robot of generation `model` from --starts: 'cell:N,cell:M,..',
+    'index:N,..' (0-based, as maze.launch's start:=index:N), a mix of those, 'random:K' (K
+    different starts of the world's list, drawn with `seed`) or 'all' (the list). MazeError with
+    one line when a start is unknown or unusable (each checked at the model's footprint)."""
     text = str(text).strip()
     if text == 'all':
         world.require_starts()
@@ -130,7 +130,7 @@ def parse_starts(world, text, seed, radius=ROBOT_RADIUS):
             raise MazeError('--starts must be cell:N,.., index:N,.., random:K or all, not %r' % text)
     starts = []
     for spec in specs:
-        pose = resolve_start(world, spec, np.random.default_rng(seed), radius=radius)
+        pose = resolve_start(world, spec, np.random.default_rng(seed), radius=model.footprint_radius)
         number = (world.starts.index(pose) + 1 if pose in world.starts
                   else world.cell_at(pose.x, pose.y))
         starts.append((number, pose))
@@ -178,7 +178,7 @@ def plan_runs(task, world, starts, seed, noise, robot='rosbot'):
         raise MazeError(str(err))
     world = load_world(world or default_world(task))
     world.require_grid('Task %s' % task)       # before the starts, which may name cells
-    starts = parse_starts(world, starts, seed, model.footprint_radius)
+    starts = parse_starts(world, starts, seed, model)
     kind = KINDS[task]
     try:    # the controller checks the world it is given (Task 1 needs landmarks)
         kind.controller(SimRobot(MazeSimulation(world, starts[0][1], model=model)), world)
