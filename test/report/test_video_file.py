@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from lab4.report.video_file import VideoError, VideoFile, choose_output, gif_palette, parse_size
+from lab4.report.video_file import FrameProgress, VideoError, VideoFile, choose_output, gif_palette, parse_size
 from video_probe import decode, probe
 
 W, H = 64, 48
@@ -18,6 +18,17 @@ def frames(n):
         a[10:20, 4 * k:4 * k + 10, :3] = (255, 0, 0)
         out.append(a.tobytes())
     return out
+
+
+@pytest.mark.parametrize('at_total,expected', [
+    (False, [(2, 25), (24, 25)]),               # 25 is in the same tenth (every 2) as 24
+    (True, [(2, 25), (24, 25), (25, 25)])])
+def test_frame_progress_tells_each_tenth_passed(at_total, expected):
+    told = []
+    written = FrameProgress(lambda done, total: told.append((done, total)), 25, at_total)
+    assert [written.add(n) for n in (1, 1, 22, 1)] == [1, 2, 24, 25]
+    assert told == expected
+    assert FrameProgress(None, 25, at_total).add(25) == 25       # nobody to tell
 
 
 def test_choose_output():

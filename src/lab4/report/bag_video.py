@@ -29,6 +29,7 @@ from lab4.report.bag_view import BagView
 from lab4.report.canvas import MONO, SANS, VideoCanvas
 from lab4.report.cards import card
 from lab4.report.console_panel import BACKGROUND, COLOURS
+from lab4.report.video_file import FrameProgress
 
 TITLE_SECONDS = 3.0
 FINAL_SECONDS = 6.0
@@ -80,14 +81,9 @@ class BagJob(object):
         fps = self.fps
         title, final = int(round(TITLE_SECONDS * fps)), int(round(FINAL_SECONDS * fps))
         frames = len(self.frame_times)
-        total, every = title + frames + final, max((title + frames + final) // 10, 1)
-
-        def written(done, count):
-            if progress and ((done + count) // every != done // every or done + count == total):
-                progress(done + count, total)
-            return done + count
+        written = FrameProgress(progress, title + frames + final, at_total=True)
         video.write(self.view.title_card(), title)
-        done = written(0, title)
+        written.add(title)
         residuals = Residuals(self.tags)
         fed = 0
         filtering = 0.0
@@ -104,14 +100,14 @@ class BagJob(object):
             if k == frames:
                 break
             video.write(self.view.frame(stamp, self.filter))
-            done = written(done, 1)
+            written.add(1)
         problem = problem_line(self.stream, self.filter.counts, self.filter.unknown_ids, self.tags_path)
         if problem:
             raise BagError(problem)
         # The node's summary line; its wall time is the filter's own (the render's is printed).
         summary = summary_line(self.filter.counts, residuals.summary(), filtering)
         video.write(self.view.final_card(summary), final)
-        written(done, final)
+        written.add(final)
 
 
 class BagVideo(object):

@@ -22,6 +22,7 @@ from lab4.report.cards import card, count
 from lab4.report.console_panel import COLOURS, ConsolePanel
 from lab4.report.maze_view import MazeView
 from lab4.report.task_recording import TRACE_COLUMNS, batch_lines, plan_runs, record_runs
+from lab4.report.video_file import FrameProgress
 
 TITLE_SECONDS = 2.5     # video seconds of each run's title card
 END_SECONDS = 2.5       # pause on a run's last state
@@ -55,8 +56,9 @@ def entry_at(run, time):
 
 
 class TaskVideo(object):
-    """Frames of the runs `runs` of task `kind` by a `model` robot in `world`; `about` is the title
-    card's line on seed and noise."""
+    """Frames of the runs `runs` of task `kind` by a `model` robot in `world`; `about` names the
+    robot and the noise profile (TaskJob's 'RosBot, noise default'), shown after the run's seed on
+    its title card and the frame header, and on the final card."""
 
     def __init__(self, size, kind, world, runs, about, speed, fps, model=ROSBOT):
         self.size, self.kind, self.world, self.runs = size, kind, world, runs
@@ -112,7 +114,8 @@ class TaskVideo(object):
     def render(self, video, specs, progress=None):
         """Write the frames of `specs` to `video` (a VideoFile); runs of equal frames are
         rendered once. progress(done, total) now and then."""
-        done, total, step = 0, len(specs), max(len(specs) // 10, 1)
+        done, total = 0, len(specs)
+        written = FrameProgress(progress, total)
         while done < total:
             spec = specs[done]
             repeat = 1
@@ -120,9 +123,7 @@ class TaskVideo(object):
                 while done + repeat < total and specs[done + repeat] == spec:
                     repeat += 1
             video.write(self.frame(spec), repeat)
-            if progress and (done + repeat) // step != done // step:
-                progress(done + repeat, total)
-            done += repeat
+            done = written.add(repeat)
 
     def _card(self, spec):
         world = self.world.name

@@ -60,6 +60,24 @@ def parse_size(text):
     return width, height
 
 
+class FrameProgress(object):
+    """Frames written out of `total`, told to progress(done, total) (None: told nobody) each time
+    `done` passes a tenth of `total` and, with `at_total`, on reaching `total` if that passes none."""
+
+    def __init__(self, progress, total, at_total=False):
+        self.progress, self.total, self.at_total = progress, total, at_total
+        self.every = max(total // 10, 1)
+        self.done = 0
+
+    def add(self, count):
+        """`count` more frames written; the frames written so far."""
+        before, self.done = self.done, self.done + count
+        if self.progress and (self.done // self.every != before // self.every
+                              or self.at_total and self.done == self.total):
+            self.progress(self.done, self.total)
+        return self.done
+
+
 class VideoFile(object):
     """One video being written: `write(frame)` per frame, then `close()` (or `abort()`)."""
 
@@ -69,11 +87,10 @@ class VideoFile(object):
         self.fps = float(fps)
         self.frames = 0
         ext = os.path.splitext(path)[1].lower()
-        folder = os.path.dirname(self.path)
         try:
             make_parent_folder(self.path)
-            handle, self.temporary = tempfile.mkstemp(
-                dir=folder, prefix='.%s.' % os.path.basename(path), suffix=ext)
+            handle, self.temporary = tempfile.mkstemp(    # beside the output: os.replace renames it
+                dir=os.path.dirname(self.path), prefix='.%s.' % os.path.basename(path), suffix=ext)
         except OSError as err:
             raise VideoError('cannot write %s: %s' % (path, err.strerror or err))
         os.close(handle)
