@@ -53,6 +53,16 @@ def test_unwritable_folder(tmp_path, capsys):
     assert err == ['error: cannot make the report folder %s: it is a file' % blocker]
 
 
+def test_a_file_above_the_folder_is_named(tmp_path, capsys):
+    blocker = tmp_path / 'file'
+    blocker.write_text('x')
+    with pytest.raises(SystemExit):
+        main(['--task', '2', '--starts', 'cell:3', '--out', str(blocker / 'sub' / 'report')])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ['error: cannot make the report folder %s: %s is a file, not a folder'
+                   % (blocker / 'sub' / 'report', blocker)]
+
+
 def test_task1_report_figure(tmp_path, capsys):
     assert main(['--task', '1', '--world', 'task1', '--starts', 'cell:4', '--out', str(tmp_path)]) == 0
     assert (tmp_path / 'start1_cell4_positions.png').stat().st_size > 10000

@@ -18,6 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from lab4.common.command_line import Parser
+from lab4.common.paths import make_parent_folder
 from lab4.maze.world import MazeError
 from lab4.report.cards import count
 from lab4.report.entry_errors import EntryError, discrepancy, entry_errors
@@ -26,6 +27,7 @@ from lab4.report.task_recording import BATCH_TASKS, add_arguments, plan_runs, re
 from lab4.tasks.log import TaskLogError
 
 ENTRY_COLUMNS = EntryError._fields
+PAGE = 'report.md'      # the page's name in the report folder
 
 
 def markdown_table(columns, rows):
@@ -115,11 +117,12 @@ def write_csv(path, columns, rows):
 
 
 def make_folder(folder):
-    """The report folder, made if need be; TaskLogError with one line when it cannot be."""
+    """The report folder, made if need be; TaskLogError with one line when it cannot be (a file
+    in its place, or anywhere above it, named)."""
     if os.path.exists(folder) and not os.path.isdir(folder):
         raise TaskLogError('cannot make the report folder %s: it is a file' % folder)
     try:
-        os.makedirs(folder, exist_ok=True)
+        make_parent_folder(os.path.join(folder, PAGE))
     except OSError as err:
         raise TaskLogError('cannot make the report folder %s: %s' % (folder, err.strerror or err))
 
@@ -156,7 +159,7 @@ def write_report(folder, plan, runs, command):
                  '`%s`' % (run.final_lines[-1] if run.final_lines else ''), '']
         page += ['![%s](%s)' % (os.path.basename(f)[:-4], os.path.basename(f)) for f in figures] + ['']
         page += entry_table([e for e in errors if e.run == r])
-    path = os.path.join(folder, 'report.md')
+    path = os.path.join(folder, PAGE)
     try:
         with open(path, 'w') as f:
             f.write('\n'.join(page) + '\n')
