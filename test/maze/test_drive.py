@@ -3,7 +3,7 @@ import math
 import pytest
 
 from lab4.maze.drive import body_velocity, clamp_wheel_velocity, integrate_arc, wheel_velocities
-from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
+from lab4.maze.robots import ROSBOT
 
 
 def drive(left, right, seconds, dt=0.032, pose=(0.0, 0.0, 0.0)):
@@ -15,14 +15,14 @@ def drive(left, right, seconds, dt=0.032, pose=(0.0, 0.0, 0.0)):
 def test_straight_drive_moves_wheel_angle_times_radius():
     x, y, theta = drive(10.0, 10.0, 3.2, pose=(0.0, 0.0, math.pi / 2))
     assert x == pytest.approx(0.0, abs=1e-12)
-    assert y == pytest.approx(10.0 * 3.2 * WHEEL_RADIUS, rel=1e-9)   # 32 rad of wheel
+    assert y == pytest.approx(10.0 * 3.2 * ROSBOT.wheel_radius, rel=1e-9)   # 32 rad of wheel
     assert theta == pytest.approx(math.pi / 2)
 
 
 def test_spin_turns_by_the_wheel_angle_difference():
     x, y, theta = drive(-4.0, 4.0, 0.96)                 # each wheel turns 3.84 rad, opposite ways
     assert (x, y) == pytest.approx((0.0, 0.0), abs=1e-12)
-    assert theta == pytest.approx(2 * 3.84 * WHEEL_RADIUS / AXLE_LENGTH, rel=1e-9)
+    assert theta == pytest.approx(2 * 3.84 * ROSBOT.wheel_radius / ROSBOT.axle_length, rel=1e-9)
 
 
 def test_arc_ends_on_the_circle():

@@ -2,8 +2,7 @@ import math
 
 import pytest
 
-from lab4.maze.robot_api import WHEEL_RADIUS
-from lab4.maze.robots import HAMBOT
+from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.world import MazeError, StartPose, World, load_world
 
@@ -21,10 +20,10 @@ def test_fairis_calls_drive_the_simulation():
     robot.step(320)                               # ten steps
     assert robot.get_time() == pytest.approx(0.352)
     x, y, _ = robot.get_gps()
-    assert y == pytest.approx(26 * 0.032 * WHEEL_RADIUS + 0.02)
+    assert y == pytest.approx(26 * 0.032 * ROSBOT.wheel_radius + 0.02)
     assert len(robot.get_lidar_range_image()) == 800
     # the north wall face is 2.494 m from the start; ranges come in 1 cm steps
-    assert robot.get_lidar_range_image()[400] == pytest.approx(2.494 - 26 * 0.032 * WHEEL_RADIUS, abs=0.0051)
+    assert robot.get_lidar_range_image()[400] == pytest.approx(2.494 - 26 * 0.032 * ROSBOT.wheel_radius, abs=0.0051)
     assert robot.get_collision_count() == 0
 
 
@@ -94,7 +93,7 @@ def test_one_wheel_moves_its_side_at_half_speed():
     robot.set_wheel_velocity(1, 10.0)             # front right alone
     robot.step(320)
     assert robot.get_encoder_readings() == pytest.approx([3.2, 3.2, 0.0, 0.0])
-    assert robot.get_pose().y == pytest.approx(5.0 * 0.32 * WHEEL_RADIUS)   # each side at 5 rad/s
+    assert robot.get_pose().y == pytest.approx(5.0 * 0.32 * ROSBOT.wheel_radius)   # each side at 5 rad/s
 
 
 def test_infrared_distance_sensors():

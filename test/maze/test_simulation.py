@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
-from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
 from lab4.maze.drive import body_velocity
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
@@ -33,14 +32,14 @@ def test_straight_drive_for_a_known_wheel_angle(task1):
     sim = MazeSimulation(task1, StartPose(-2.0, -2.0, math.pi / 2))
     run(sim, 8.0, 8.0, 100)                      # 8 rad/s for 3.2 s = 25.6 rad per wheel
     assert sim.encoders == pytest.approx([25.6] * 4)
-    assert (sim.x, sim.y) == pytest.approx((-2.0, -2.0 + 25.6 * WHEEL_RADIUS))
+    assert (sim.x, sim.y) == pytest.approx((-2.0, -2.0 + 25.6 * ROSBOT.wheel_radius))
     assert sim.compass() == 90
     assert sim.time == pytest.approx(3.2)
 
 
 def test_spin_for_known_wheel_angles(task1):
     sim = MazeSimulation(task1, StartPose(0.0, 0.0, 0.0))
-    wheel = 0.25 * math.pi * AXLE_LENGTH / WHEEL_RADIUS          # each side's angle for 90 degrees
+    wheel = 0.25 * math.pi * ROSBOT.axle_length / ROSBOT.wheel_radius          # each side's angle for 90 degrees
     steps = 50
     run(sim, -wheel / (steps * 0.032), wheel / (steps * 0.032), steps)
     assert math.degrees(sim.theta) == pytest.approx(90.0)

@@ -11,7 +11,7 @@ import rospy
 import rostest
 from sensor_msgs.msg import LaserScan
 
-from lab4.maze.robot_api import AXLE_LENGTH, WHEEL_RADIUS
+from lab4.maze.robots import ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.nodes.robot import RosRobot
 
@@ -50,7 +50,7 @@ class TestMazeSim(unittest.TestCase):
         drive(robot, -10.0, -10.0, 20)                                  # back south 0.275 m
         enc1, (x1, y1, _) = robot.get_encoder_readings(), robot.get_gps()
         np.testing.assert_allclose(np.subtract(enc1, enc0), [-6.4] * 4, atol=1e-9)
-        self.assertAlmostEqual(y1 - y0, -6.4 * WHEEL_RADIUS, places=6)
+        self.assertAlmostEqual(y1 - y0, -6.4 * ROSBOT.wheel_radius, places=6)
         self.assertAlmostEqual(x1 - x0, 0.0, places=6)
         self.assertEqual(robot.get_compass_reading(), 90)
         self.assertAlmostEqual(robot.get_time() - t0, 20 * 0.032, places=9)
@@ -58,7 +58,7 @@ class TestMazeSim(unittest.TestCase):
 
     def test_3_spin(self):
         robot = self.robot
-        wheel = 0.25 * math.pi * AXLE_LENGTH / WHEEL_RADIUS            # per side, for 90 degrees
+        wheel = 0.25 * math.pi * ROSBOT.axle_length / ROSBOT.wheel_radius            # per side, for 90 degrees
         steps = 40
         x0, y0, _ = robot.get_gps()
         drive(robot, wheel / (steps * 0.032), -wheel / (steps * 0.032), steps)   # clockwise

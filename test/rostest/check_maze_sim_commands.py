@@ -20,7 +20,7 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from lab4.maze.robot_api import AXLE_LENGTH, MAX_MOTOR_VELOCITY, WHEEL_RADIUS
+from lab4.maze.robots import ROSBOT
 from lab4.maze.simulation import STEP_SECONDS
 from lab4.msg import SensorState
 
@@ -151,18 +151,18 @@ class TestMazeSimCommands(unittest.TestCase):
         self.assertGreater(wheel, 0)
         self.assertEqual(last.compass, first.compass)
         moved = np.array([last.gps.x - first.gps.x, last.gps.y - first.gps.y])
-        self.assertAlmostEqual(np.linalg.norm(moved), wheel * WHEEL_RADIUS, places=9)
+        self.assertAlmostEqual(np.linalg.norm(moved), wheel * ROSBOT.wheel_radius, places=9)
         # Forward along the heading (the two sides' first commands may have turned it a little).
         heading = math.radians(first.compass)
-        np.testing.assert_allclose(moved, wheel * WHEEL_RADIUS * np.array([math.cos(heading), math.sin(heading)]),
-                                   atol=wheel * WHEEL_RADIUS * math.radians(0.5))
+        np.testing.assert_allclose(moved, wheel * ROSBOT.wheel_radius * np.array([math.cos(heading), math.sin(heading)]),
+                                   atol=wheel * ROSBOT.wheel_radius * math.radians(0.5))
 
     def test_2_opposite_sides_spin_in_place(self):
         first, last, _ = self.drive(lambda: self.sides(3.0, -3.0), is_velocity([3.0, -3.0] * 2),
                                     lambda: self.sides(0, 0))
         self.assert_encoder_rate(first, last, [3.0, -3.0] * 2)
         wheel = np.subtract(last.encoders, first.encoders)
-        turn = math.degrees(WHEEL_RADIUS * (wheel[1] - wheel[0]) / AXLE_LENGTH)   # clockwise: negative
+        turn = math.degrees(ROSBOT.wheel_radius * (wheel[1] - wheel[0]) / ROSBOT.axle_length)   # clockwise: negative
         self.assertLess(turn, -5.0)
         # Each compass reading is rounded to a whole degree: together at most 1 degree off.
         self.assertLessEqual(abs(wrap_degrees(last.compass - first.compass - turn)), 1.0)
@@ -174,8 +174,8 @@ class TestMazeSimCommands(unittest.TestCase):
 
         def documented(velocity):
             wl, wr = velocity[0], velocity[1]
-            return (tuple(velocity[2:]) == tuple(velocity[:2]) and abs(WHEEL_RADIUS * (wl + wr) / 2 - v) < 1e-12
-                    and abs(WHEEL_RADIUS * (wr - wl) / AXLE_LENGTH - w) < 1e-12)
+            return (tuple(velocity[2:]) == tuple(velocity[:2]) and abs(ROSBOT.wheel_radius * (wl + wr) / 2 - v) < 1e-12
+                    and abs(ROSBOT.wheel_radius * (wr - wl) / ROSBOT.axle_length - w) < 1e-12)
 
         first, last, velocity = self.drive(lambda: self.twist.publish(Twist(linear=Vector3(v, 0, 0),
                                                                             angular=Vector3(0, 0, w))),
@@ -191,7 +191,7 @@ class TestMazeSimCommands(unittest.TestCase):
         self.assertLess(moved @ [math.cos(heading), math.sin(heading)], 0.0)
 
     def test_4_above_the_limit_is_clamped_and_logged(self):
-        limit = MAX_MOTOR_VELOCITY
+        limit = ROSBOT.max_wheel_velocity
         clamped = [limit, -limit] * 2
         first, last, _ = self.drive(lambda: self.sides(40.0, -40.0), is_velocity(clamped), lambda: self.sides(0, 0))
         self.assert_encoder_rate(first, last, clamped)

@@ -1,7 +1,6 @@
 import numpy as np
 import pytest
 
-from lab4.maze.robot_api import LIDAR_RAYS
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.world import DIRECTIONS, wall_string
@@ -46,12 +45,12 @@ def test_noisy_lidar_still_reads_the_walls():
 
 def test_direction_rays_follow_the_compass():
     # Facing east (0 degrees) the forward ray 400 points east and the left ray 200 north.
-    rays = direction_rays(0.0, LIDAR_RAYS)
+    rays = direction_rays(0.0, ROSBOT.lidar_rays)
     assert 400 in rays['E'] and 200 in rays['N'] and 600 in rays['S']
-    assert 0 in rays['W'] and LIDAR_RAYS - 1 in rays['W']
+    assert 0 in rays['W'] and ROSBOT.lidar_rays - 1 in rays['W']
     # Facing north the forward ray points north.
-    assert 400 in direction_rays(90.0, LIDAR_RAYS)['N']
-    assert all(len(r) >= 15 for r in direction_rays(123.0, LIDAR_RAYS).values())
+    assert 400 in direction_rays(90.0, ROSBOT.lidar_rays)['N']
+    assert all(len(r) >= 15 for r in direction_rays(123.0, ROSBOT.lidar_rays).values())
     # The HamBot's 360 rays: 180 forward, 90 left, 270 right, 0 backwards.
     rays = direction_rays(0.0, HAMBOT.lidar_rays)
     assert 180 in rays['E'] and 90 in rays['N'] and 270 in rays['S'] and 0 in rays['W']
@@ -60,7 +59,7 @@ def test_direction_rays_follow_the_compass():
 
 def test_threshold_and_missing_returns():
     assert wall_threshold(1.0) == 1.0
-    ranges = np.full(LIDAR_RAYS, np.inf)
+    ranges = np.full(ROSBOT.lidar_rays, np.inf)
     obs = observe_walls(ranges, 90, 1.0)
     assert not obs.walls.any() and len(obs.walls) == len(DIRECTIONS)
     ranges[:] = np.nan

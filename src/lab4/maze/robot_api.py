@@ -18,15 +18,10 @@ from lab4.common.pose2d import wrap
 from lab4.maze.robots import ROBOTS, ROSBOT
 
 TIMESTEP_MS = 32
-# The default generation's (the RosBot's) geometry, for code written for it alone.
-WHEEL_RADIUS = ROSBOT.wheel_radius
-AXLE_LENGTH = ROSBOT.axle_length
-MAX_MOTOR_VELOCITY = ROSBOT.max_wheel_velocity
-LIDAR_RAYS = ROSBOT.lidar_rays
 
 
 @functools.lru_cache(maxsize=None)
-def lidar_ray_angles(n_rays=LIDAR_RAYS):
+def lidar_ray_angles(n_rays):
     """Angle (rad, counter-clockwise from forward) of every ray of a FAIRIS range image of
     `n_rays`: that robot generation's layout (RobotModel.lidar_angles; the RosBot's 800 rays point
     3.14 - i * 6.28 / 799, so index 0 is backwards, 200 left, 400 forward, 600 right), else the
@@ -39,7 +34,7 @@ def lidar_ray_angles(n_rays=LIDAR_RAYS):
     return angles
 
 
-def lidar_rays_toward(bearing, half_width, n_rays=LIDAR_RAYS):
+def lidar_rays_toward(bearing, half_width, n_rays):
     """Indices of the rays within `half_width` (rad) of `bearing` (rad, CCW from forward)."""
     return np.flatnonzero(np.abs(wrap(lidar_ray_angles(n_rays) - bearing)) <= half_width)
 
