@@ -19,7 +19,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from lab4.maze.drive import wheel_velocities
+from lab4.maze.drive import body_velocity, wheel_velocities
 from lab4.maze.robot_api import lidar_median_range
 from lab4.maze.world import DEFAULT_WALL_WIDTH
 
@@ -86,6 +86,7 @@ class HeadingTracker(object):
 
     def __init__(self, robot, gain=DEFAULT_MOTION.compass_gain):
         self.robot, self.gain = robot, gain
+        self._radius, self._axle = robot.wheel_radius, robot.axle_length
         left = robot.model.side_mask()
         self._left, self._right = np.flatnonzero(left).tolist(), np.flatnonzero(~left).tolist()
         self._last = robot.get_encoder_readings()
@@ -94,17 +95,20 @@ class HeadingTracker(object):
 
     def update(self):
         enc = self.robot.get_encoder_readings()
-        left = self._side_turn(enc, self._left) * self.robot.wheel_radius
-        right = self._side_turn(enc, self._right) * self.robot.wheel_radius
+        forward, turn = body_velocity(self._side_turn(enc, self._left), self._side_turn(enc, self._right),
+                                      self._radius, self._axle)
         self._last = enc
-        self.distance += 0.5 * (left + right)
-        predicted = self.heading + math.degrees((right - left) / self.robot.axle_length)
+        self.distance += forward
+        predicted = self.heading + math.degrees(turn)
         error = angle_diff(float(self.robot.get_compass_reading()), predicted)
         self.heading = (predicted + self.gain * error) % 360.0
 
     def _side_turn(self, enc, wheels):
         """Mean angle (rad) the wheels of one side turned since the last update."""
-        return sum(enc[i] - self._last[i] for i in wheels) / len(wheels)
+        turn = 0.0
+        for i in wheels:
+            turn += enc[i] - self._last[i]
+        return turn / len(wheels)
 
 
 class CellNavigator(object):
@@ -118,6 +122,8 @@ class CellNavigator(object):
         # The drive geometry and limits of the robot's generation.
         self.max_wheel = robot.max_motor_velocity if params.max_wheel is None else params.max_wheel
         self.clearance = robot.model.footprint_radius + params.clearance
+        self.max_speed = self.max_wheel * robot.wheel_radius                            # m/s
+        self.max_rate = 2.0 * self.max_wheel * robot.wheel_radius / robot.axle_length   # rad/s, in place
         self.tracker = HeadingTracker(robot, params.compass_gain)
         # Distance from a cell centre to the face of a wall on that cell's edge.
         self.wall_face = 0.5 * self.cell_size - 0.5 * wall_width
@@ -152,8 +158,7 @@ class CellNavigator(object):
 
     def _turn_rate(self, remaining_rad):
         """Signed turn rate (rad/s) for `remaining_rad` still to go: cap, ramp, land on it."""
-        max_rate = 2.0 * self.max_wheel * self.robot.wheel_radius / self.robot.axle_length
-        rate = min(max_rate, math.sqrt(2.0 * self.params.angular_decel * abs(remaining_rad)),
+        rate = min(self.max_rate, math.sqrt(2.0 * self.params.angular_decel * abs(remaining_rad)),
                    abs(remaining_rad) / self.dt)
         return math.copysign(rate, remaining_rad)
 
@@ -202,7 +207,7 @@ class CellNavigator(object):
             remaining = target - travelled
             if remaining <= 1e-4:
                 break
-            speed = min(self.max_wheel * self.robot.wheel_radius,
+            speed = min(self.max_speed,
                         math.sqrt(2.0 * self.params.linear_decel * remaining), remaining / self.dt)
             self.step(*self._wheels(speed, self.params.heading_gain * self._heading_error()))
             travelled = self.tracker.distance - start
