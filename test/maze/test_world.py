@@ -8,7 +8,7 @@ from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, default_world,
                              is_world_path, load_fairis_xml, load_world, package_worlds,
-                             parse_fairis_xml, parse_world_yaml, resolve_start)
+                             parse_fairis_xml, parse_world_yaml, resolve_start, world_file_path)
 
 SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
               '11:1000 12:0101 13:0101 14:0101 15:0110 16:1000 17:0101 18:0101 19:0101 20:0010 '
@@ -298,6 +298,18 @@ def test_is_world_path_tells_files_from_package_world_names(tmp_path, monkeypatc
     assert is_world_path('maze7.xml') and is_world_path('w.yaml') and is_world_path('../x/mymaze')
     (tmp_path / 'mymaze').write_text('walls: [[0, 0, 1, 0], [0, 1, 1, 1]]\n')
     assert load_world('mymaze').n_cells == 1       # a bare name that is a file here is a path
+
+
+def test_world_file_path_resolves_files_and_leaves_package_world_names(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / 'mymaze').write_text('walls: [[0, 0, 1, 0], [0, 1, 1, 1]]\n')
+    assert world_file_path('task1') is None and world_file_path('task1', os.path.abspath) is None
+    assert world_file_path('maze7.xml') == 'maze7.xml'                  # written as a path: need not exist
+    assert world_file_path('mymaze') == 'mymaze'                        # a bare name that is a file here
+    assert world_file_path('mymaze', os.path.abspath) == str(tmp_path / 'mymaze')
+    elsewhere = tmp_path / 'sub'
+    elsewhere.mkdir()
+    assert world_file_path('mymaze', lambda p: str(elsewhere / p)) is None   # looked for where resolve says
 
 
 def test_a_landmark_inside_the_grid_blocks_the_moves_it_stands_in():

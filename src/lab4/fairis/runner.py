@@ -30,7 +30,7 @@ from lab4.fairis.session import RunAborted, RunOptions, Session, SimulationOver
 from lab4.maze.robots import ROBOTS
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
-from lab4.maze.world import MazeError, is_world_path, load_world
+from lab4.maze.world import MazeError, load_world, world_file_path
 
 START_SPEC = re.compile(r'^(random|cell:\d+|index:\d+)$')
 
@@ -207,9 +207,9 @@ def absolute_paths(args):
         if getattr(args, name):
             setattr(args, name, os.path.abspath(os.path.expanduser(getattr(args, name))))
     if args.world:
-        path = os.path.expanduser(args.world)
-        if is_world_path(path) or os.path.isfile(path):
-            args.world = os.path.abspath(path)
+        path = world_file_path(os.path.expanduser(args.world), os.path.abspath)
+        if path is not None:
+            args.world = path
 
 
 def check(parser, args):

@@ -414,12 +414,21 @@ def is_world_path(name_or_path):
     return name_or_path.endswith(('.xml', '.yaml', '.yml')) or os.sep in name_or_path
 
 
+def world_file_path(name_or_path, resolve=None):
+    """The world file `name_or_path` names, or None when it names a package world: it names a file
+    when it is written as a path (is_world_path) or the file exists. `resolve(name_or_path)` is
+    where the caller looks for the file (e.g. a relative path taken from the user's directory);
+    without it, the path as given."""
+    path = resolve(name_or_path) if resolve else name_or_path
+    return path if is_world_path(name_or_path) or os.path.isfile(path) else None
+
+
 def load_world(name_or_path):
     """A package world by name ('task1', 'task2') or a world file by path (FAIRIS .xml or .yaml)."""
-    if is_world_path(name_or_path) or os.path.isfile(name_or_path):
-        if name_or_path.endswith('.xml'):
-            return load_fairis_xml(name_or_path)
-        path = name_or_path
+    path = world_file_path(name_or_path)
+    if path is not None:
+        if path.endswith('.xml'):
+            return load_fairis_xml(path)
     else:
         path = os.path.join(WORLDS_DIR, name_or_path + '.yaml')
         if not os.path.isfile(path):

@@ -5,7 +5,7 @@ import os
 
 import rospy
 
-from lab4.maze.world import is_world_path
+from lab4.maze.world import world_file_path
 
 
 class ParamError(ValueError):
@@ -53,5 +53,5 @@ def user_path(path):
 def user_world(value):
     """A world parameter for lab4.maze.world.load_world: a world file's path through user_path, a
     package world's name ('task1') as it is."""
-    path = user_path(value)
-    return path if is_world_path(str(value)) or os.path.isfile(path) else str(value)
+    path = world_file_path(str(value), user_path)
+    return str(value) if path is None else path
