@@ -45,36 +45,36 @@ def noise_parameters(noise):
     each a finite number >= 0, or the YAML text of such a mapping (maze.launch passes its noise
     arg as text: a mapping set over maze.yaml's profile name would draw roslaunch's "conflicts
     with parent parameter" warning); ValueError (one line) for anything else."""
-    if isinstance(noise, str) and noise not in NOISE_PROFILES:
+    profiles = ', '.join(sorted(NOISE_PROFILES))
+    if isinstance(noise, str):
+        if noise in NOISE_PROFILES:
+            return dict(NOISE_PROFILES[noise])
         try:
             parsed = yaml.safe_load(noise)
         except yaml.YAMLError:
             raise ValueError('noise %r is neither a profile (%s) nor a YAML mapping, e.g. '
-                             '{lidar_sigma: 0.01}' % (noise, ', '.join(sorted(NOISE_PROFILES))))
-        if isinstance(parsed, Mapping):
-            noise = parsed
-    if isinstance(noise, str):
-        if noise not in NOISE_PROFILES:
-            raise ValueError('unknown noise profile %r (profiles: %s)'
-                             % (noise, ', '.join(sorted(NOISE_PROFILES))))
-        return dict(NOISE_PROFILES[noise])
+                             '{lidar_sigma: 0.01}' % (noise, profiles))
+        if not isinstance(parsed, Mapping):
+            raise ValueError('unknown noise profile %r (profiles: %s)' % (noise, profiles))
+        noise = parsed
     params = dict(NOISE_PROFILES['default'])
     if noise is None:
         return params
     if not isinstance(noise, Mapping):
         raise ValueError('noise must be a profile (%s) or a mapping of %s, not %r'
-                         % (', '.join(sorted(NOISE_PROFILES)), ', '.join(params), noise))
+                         % (profiles, ', '.join(params), noise))
     unknown = set(noise) - set(params)
     if unknown:
         raise ValueError('unknown noise parameter(s): %s (known: %s)'
                          % (', '.join(sorted(map(str, unknown))), ', '.join(params)))
     for name, value in noise.items():
         try:
-            params[name] = float(value)
+            number = math.nan if isinstance(value, bool) else float(value)
         except (TypeError, ValueError):
-            params[name] = math.nan
-        if not (math.isfinite(params[name]) and params[name] >= 0.0) or isinstance(value, bool):
+            number = math.nan
+        if not (math.isfinite(number) and number >= 0.0):
             raise ValueError('noise parameter %s must be a finite number >= 0, not %r' % (name, value))
+        params[name] = number
     return params
 
 
