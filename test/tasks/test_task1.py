@@ -171,15 +171,19 @@ def test_among_walls_that_hide_landmarks_every_cell_is_covered_without_collision
         assert all(e.best_cells == [e.gps_cell] for e in result.entries)
 
 
-def test_landmarks_inside_cells_are_planned_around():
-    """A 3x3 box with a cylinder in the middle of cell 5 and one on the edge between cells 8 and 9:
-    cell 5 is not enterable (and not counted), the 8-9 edge is not crossed; everything else is
-    covered without touching either."""
+def inside_world():
+    """A 3x3 box with a cylinder in the middle of cell 5 and one on the edge between cells 8 and 9."""
     box = [Wall(-1.5, 1.5, 1.5, 1.5, 0.012), Wall(1.5, 1.5, 1.5, -1.5, 0.012),
            Wall(1.5, -1.5, -1.5, -1.5, 0.012), Wall(-1.5, -1.5, -1.5, 1.5, 0.012)]
     landmarks = load_world('task1').landmarks[:3]
     landmarks = [l._replace(x=x, y=y) for l, (x, y) in zip(landmarks, [(-1.5, 1.5), (0.0, 0.0), (0.5, -1.0)])]
-    world = World(box, landmarks, name='inside')
+    return World(box, landmarks, name='inside')
+
+
+def test_landmarks_inside_cells_are_planned_around():
+    """inside_world: cell 5 is not enterable (and not counted), the 8-9 edge is not crossed;
+    everything else is covered without touching either."""
+    world = inside_world()
     assert world.blocked_cells == [5]
     assert world.open_neighbours(8) == [('W', 7)] and world.open_neighbours(4) == [('N', 1), ('S', 7)]
     for cell in (1, 6, 9):
@@ -188,3 +192,13 @@ def test_landmarks_inside_cells_are_planned_around():
         assert sorted(result.visited) == [1, 2, 3, 4, 6, 7, 8, 9] and result.covered_cells == 8
         assert report.lines[-1].startswith('TASK 1 FINISHED: 8/8 cells (not counted: 5, a landmark stands '
                                            'there), 0 collisions')
+
+
+def test_result_final_line_and_entry_totals_match_the_printed_ones_with_blocked_cells():
+    """The result names the blocked cells itself, and every entry counts the cells the walk covers."""
+    world = inside_world()
+    result, report = run(world, 1)
+    assert result.blocked_cells == [5] and result.final_line() == report.lines[-1]
+    assert all(e.cells_total == result.cells_total == 8 for e in result.entries)
+    last = format_entry(world, result.entries[-1], landmark_names(world))[-1]
+    assert last.startswith('visited 8/8: ')

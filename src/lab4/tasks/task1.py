@@ -42,6 +42,7 @@ Task1Entry = namedtuple('Task1Entry', [
     'best_cell',        # the one the controller takes (the lowest tied number)
     'estimate',         # (x, y) centre of best_cell
     'visited',          # cells visited so far by the estimated walk, in visiting order
+    'cells_total',      # cells reachable from best_cell: what the walk covers (not a landmark's cells)
     'gps',              # (x, y) for comparison only
     'gps_cell',         # the cell the GPS is in (None outside the arena)
     'collisions',       # contacts so far
@@ -64,9 +65,10 @@ def is_correct(entry):
 
 
 class Task1Result(namedtuple('Task1Result', 'entries finished reason visited cells_total collisions '
-                                            'sim_time')):
+                                            'sim_time blocked_cells')):
     """How a Task 1 run ended; `visited` is the robot's own (estimated) set, `cells_total` the
-    number of cells reachable from where it ended (every cell in the course mazes)."""
+    number of cells reachable from where it ended (every cell in the course mazes), `blocked_cells`
+    the world's cells a landmark fills (World.blocked_cells)."""
 
     @property
     def revisits(self):
@@ -81,12 +83,13 @@ class Task1Result(namedtuple('Task1Result', 'entries finished reason visited cel
     def correct_entries(self):
         return sum(1 for e in self.entries if is_correct(e))
 
-    def final_line(self, blocked_cells=()):
-        """The closing line; `blocked_cells` (World.blocked_cells), a landmark fills them, are named:
-        they count as unreachable, not as uncovered."""
+    def final_line(self):
+        """The closing line; the blocked cells are named: they count as unreachable, not as
+        uncovered."""
         return 'TASK 1 %s: %d/%d cells%s, %d collisions, %d/%d estimates correct, %.2f s%s' % (
             'FINISHED' if self.finished else 'NOT FINISHED', len(self.visited), self.cells_total,
-            ' (not counted: %s, a landmark stands there)' % ' '.join(map(str, blocked_cells)) if blocked_cells else '',
+            ' (not counted: %s, a landmark stands there)' % ' '.join(map(str, self.blocked_cells))
+            if self.blocked_cells else '',
             self.collisions, self.correct_entries, len(self.entries), self.sim_time,
             '' if self.finished else ' (%s)' % self.reason)
 
@@ -106,7 +109,7 @@ def format_entry(world, entry, landmark_names):
         'correct' if is_correct(entry) else 'WRONG'))
     lines.append('walk belief %.4f in cell %d (every entry and move so far)'
                  % (entry.belief[entry.best_cell - 1], entry.best_cell))
-    lines.append('visited %d/%d: %s' % (len(entry.visited), world.n_cells - len(world.blocked_cells),
+    lines.append('visited %d/%d: %s' % (len(entry.visited), entry.cells_total,
                                          ' '.join(map(str, sorted(entry.visited)))))
     return lines
 
@@ -158,7 +161,7 @@ class Task1Controller(object):
         try:
             self.navigator.step(0.0, 0.0)       # one standing step: every sensor has a reading
             cell = self._enter(None, None)
-            while len(self.visited) < len(self.graph.reachable(cell)):
+            while len(self.visited) < self.entries[-1].cells_total:
                 if len(self.entries) >= limit:
                     reason = 'gave up after %d entries' % len(self.entries)
                     break
@@ -181,12 +184,12 @@ class Task1Controller(object):
         collisions = self.robot.get_collision_count()
         if not reason and collisions:
             reason = '%d collisions' % collisions
-        total = len(self.graph.reachable(self.visited[-1])) if self.visited else self.world.n_cells
+        total = self.entries[-1].cells_total if self.entries else self.world.n_cells
         finished = not reason and len(self.visited) == total
         result = Task1Result(self.entries, finished, reason, list(self.visited), total,
-                             collisions, self.robot.get_time())
+                             collisions, self.robot.get_time(), list(self.world.blocked_cells))
         self.report.finish(result)
-        self.report.line(result.final_line(self.world.blocked_cells))
+        self.report.line(result.final_line())
         return result
 
     def _safe_direction(self, planned):
@@ -243,8 +246,8 @@ class Task1Controller(object):
         gps = self.robot.get_gps()
         entry = Task1Entry(len(self.entries) + 1, self.robot.get_time(), measured, probs,
                            self.belief.cell_belief(), ties, cell, self.world.cell_center(cell),
-                           list(self.visited), (gps[0], gps[1]), self.world.cell_at(gps[0], gps[1]),
-                           self.robot.get_collision_count())
+                           list(self.visited), len(self.graph.reachable(cell)), (gps[0], gps[1]),
+                           self.world.cell_at(gps[0], gps[1]), self.robot.get_collision_count())
         self.entries.append(entry)
         for text in format_entry(self.world, entry, self.names):
             self.report.line(text)
