@@ -6,8 +6,8 @@ import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.robots import HAMBOT, ROSBOT
-from lab4.maze.world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, default_world,
-                             is_world_path, load_fairis_xml, load_world, package_worlds,
+from lab4.maze.world import (DIRECTION_VECTORS, MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start,
+                             default_world, is_world_path, load_fairis_xml, load_world, package_worlds,
                              parse_fairis_xml, parse_world_yaml, resolve_start, world_file_path)
 
 SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
@@ -327,3 +327,14 @@ def test_a_landmark_inside_the_grid_blocks_the_moves_it_stands_in():
         for c in range(1, plain.n_cells + 1):
             assert plain.open_neighbours(c) == [(d, plain.neighbour(c, d)) for d in 'WNES'
                                                 if not plain.has_wall(c, d) and plain.neighbour(c, d) is not None]
+
+
+@pytest.mark.parametrize('name', ['task1', 'task2', 'thick_walls'])
+def test_the_neighbour_table_steps_one_cell_size_towards_each_direction(name):
+    world = load_world(name)
+    centers = world.cell_centers()
+    for k, d in enumerate(('W', 'N', 'E', 'S')):
+        step = world.cell_size * np.array(DIRECTION_VECTORS[d])
+        for cell in range(1, world.n_cells + 1):
+            beside = world.cell_at(*(centers[cell - 1] + step))
+            assert world.neighbour(cell, d) == beside and world.neighbour_table[cell - 1, k] == (beside or 0)

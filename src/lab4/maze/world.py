@@ -21,6 +21,7 @@ import yaml
 
 from lab4.common.paths import package_path
 from lab4.maze.collision import ROBOT_RADIUS, footprint_overlaps
+from lab4.maze.ray_casting import landmark_circles
 
 WORLDS_DIR = package_path('data', 'worlds')
 DEFAULT_WALL_WIDTH = 0.012
@@ -36,6 +37,7 @@ StartPose = namedtuple('StartPose', 'x y theta')               # theta: rad, CCW
 DIRECTIONS = ('W', 'N', 'E', 'S')
 DIRECTION_VECTORS = {'W': (-1, 0), 'N': (0, 1), 'E': (1, 0), 'S': (0, -1)}
 SIDE_NAMES = {'W': 'west', 'N': 'north', 'E': 'east', 'S': 'south'}
+_DIRECTION_INDEX = {d: k for k, d in enumerate(DIRECTIONS)}
 
 
 def wall_string(walls):
@@ -67,6 +69,7 @@ class World(object):
             self.cols = self.rows = 0
             self.x_min = self.x_max = self.y_min = self.y_max = None
         self.wall_table = self._compute_wall_table()
+        self.neighbour_table = self._compute_neighbours()
         self.move_table, self.blocked_cells = self._compute_moves()
 
     @property
@@ -160,9 +163,7 @@ class World(object):
     def neighbour(self, cell, direction):
         """The cell one step towards `direction` ('W', 'N', 'E', 'S'), or None off the grid."""
         self._check_cell(cell)
-        row, col = divmod(cell - 1, self.cols)
-        dx, dy = DIRECTION_VECTORS[direction]
-        return self._cell(row - dy, col + dx)
+        return int(self.neighbour_table[cell - 1, _DIRECTION_INDEX[direction]]) or None
 
     def _cell(self, row, col):
         """1-based number of the cell at 0-based `row` (from the north) and `col`; None off the grid."""
@@ -237,6 +238,17 @@ class World(object):
             table[:, d] = (dist <= tol[np.newaxis, :]).any(axis=1)
         return table
 
+    def _compute_neighbours(self):
+        """(n_cells, 4) int WNES: the 1-based cell one step that way, 0 off the grid."""
+        row, col = np.divmod(np.arange(self.n_cells), self.cols)
+        table = np.zeros((self.n_cells, 4), dtype=int)
+        for k, d in enumerate(DIRECTIONS):
+            dx, dy = DIRECTION_VECTORS[d]
+            r, c = row - dy, col + dx
+            inside = (r >= 0) & (r < self.rows) & (c >= 0) & (c < self.cols)
+            table[:, k] = np.where(inside, r * self.cols + c + 1, 0)
+        table.flags.writeable = False
+        return table
 
     def _compute_moves(self):
         """((n_cells, 4) bool WNES: the robot can drive from the cell's centre to its neighbour's,
@@ -246,18 +258,13 @@ class World(object):
         n, cell = self.n_cells, self.cell_size
         if not n:
             return np.zeros((0, 4), dtype=bool), []
-        index = np.arange(n)
-        row, col = np.divmod(index, self.cols)
         centers = self.cell_centers()
-        moves = ~self.wall_table
-        for k, d in enumerate(DIRECTIONS):
-            dx, dy = DIRECTION_VECTORS[d]
-            moves[:, k] &= (row - dy >= 0) & (row - dy < self.rows) & (col + dx >= 0) & (col + dx < self.cols)
+        moves = ~self.wall_table & (self.neighbour_table > 0)
         if not self.landmarks:
             return moves, []
-        circles = np.array([(l.x, l.y, l.radius) for l in self.landmarks], dtype=float)
+        circles = landmark_circles(self.landmarks)
         reach = circles[:, 2] + ROBOT_RADIUS + LATTICE_TOLERANCE * cell
-        blocked = (_point_segment_distance(centers, np.column_stack([circles[:, :2], circles[:, :2]]))
+        blocked = (np.linalg.norm(centers[:, np.newaxis, :] - circles[np.newaxis, :, :2], axis=2)
                    < reach).any(axis=1)
         for k, d in enumerate(DIRECTIONS):
             dx, dy = DIRECTION_VECTORS[d]
