@@ -106,6 +106,9 @@ def test_rosbot_camera_recognition(tmp_path):
         with pytest.raises(NotImplementedError, match=r"^'camera rgb'.getImage\(\): the stand-in camera has "
                                                       r"object recognition only \(getRecognitionObjects\), no image$"):
             camera.getImage()
+        with pytest.raises(NotImplementedError, match=r"^'camera rgb'.getImageArray\(\): the stand-in camera has "
+                                                      r"object recognition only \(getRecognitionObjects\), no image$"):
+            camera.getImageArray()
 
 
 def test_hambot_calls(tmp_path):

@@ -7,9 +7,9 @@ from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.drive import body_velocity
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
+from lab4.maze.world import StartPose, load_world
 
 LIDAR_ANGLES = ROSBOT.lidar_angles
-from lab4.maze.world import StartPose, load_world
 
 
 @pytest.fixture(scope='module')

@@ -171,10 +171,14 @@ class Camera(Device):
         return len(self._robot().get_recognition_objects())
 
     def getImage(self):
-        raise NotImplementedError("'%s'.getImage(): the stand-in camera has object recognition only "
-                                  "(getRecognitionObjects), no image" % self.name)
+        self._no_image('getImage')
 
-    getImageArray = getImage
+    def getImageArray(self):
+        self._no_image('getImageArray')
+
+    def _no_image(self, method):
+        raise NotImplementedError("'%s'.%s(): the stand-in camera has object recognition only "
+                                  "(getRecognitionObjects), no image" % (self.name, method))
 
 
 class Compass(Device):

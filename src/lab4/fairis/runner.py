@@ -137,7 +137,7 @@ def execute(controller, my_robot, user_cwd, model, reason):
     except BaseException as err:   # the controller's own error: its traceback, as Python shows it
         sys.stdout.flush()
         print(controller_traceback(err, controller), end='', file=sys.stderr, flush=True)
-        hints = [None if my_robot else my_robot_hint(err, controller, user_cwd or os.getcwd()),
+        hints = [None if my_robot else my_robot_hint(err, controller, user_cwd),
                  generation_hint(err, model, reason)]
         for hint in filter(None, hints):
             print(hint, file=sys.stderr, flush=True)

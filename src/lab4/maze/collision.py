@@ -12,7 +12,8 @@ import numpy as np
 from lab4.maze.ray_casting import landmark_circles, wall_frames
 from lab4.maze.robots import ROSBOT
 
-# m, the default generation's (the larger) disc; a HamBot's collider and start check pass its own.
+# m, the RosBot's disc, the larger: a HamBot's collider and start check pass its own, while the
+# world's grid tables (walls, moves, blocked cells) use this one for both robots, conservatively.
 ROBOT_RADIUS = ROSBOT.footprint_radius
 _BISECTIONS = 12        # a 32 ms step is at most 3.6 cm: this stops within 0.01 mm of contact
 

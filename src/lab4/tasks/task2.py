@@ -161,10 +161,11 @@ class Task2Controller(object):
 
     def __init__(self, robot, world, report=None, settings=Task2Settings()):
         world.require_grid('Task 2')
-        if world.open_sides():
+        open_sides = world.open_sides()
+        if open_sides:
             raise ValueError('%s: the cell grid is open to the %s (no wall along its edge there); Task 2 '
                              'explores by the walls and needs a maze they enclose'
-                             % (world.name, ' and '.join(world.open_sides())))
+                             % (world.name, ' and '.join(open_sides)))
         if settings.min_cells < 1 or settings.move_attempts < 1:
             raise ValueError('min_cells and move_attempts must be at least 1, got %d and %d'
                              % (settings.min_cells, settings.move_attempts))
