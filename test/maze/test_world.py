@@ -6,9 +6,9 @@ import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.robots import HAMBOT, ROSBOT
-from lab4.maze.world import (MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start, default_world,
-                             is_world_path, load_fairis_xml, load_world, package_worlds,
-                             parse_fairis_xml, parse_world_yaml, resolve_start)
+from lab4.maze.world import (DIRECTION_VECTORS, MAX_CELLS_PER_SIDE, MazeError, StartPose, check_start,
+                             default_world, is_world_path, load_fairis_xml, load_world, package_worlds,
+                             parse_fairis_xml, parse_world_yaml, resolve_start, world_file_path)
 
 SPEC_MAZE8 = ('1:1100 2:0101 3:0101 4:0101 5:0110 6:1010 7:1101 8:0101 9:0101 10:0011 '
               '11:1000 12:0101 13:0101 14:0101 15:0110 16:1000 17:0101 18:0101 19:0101 20:0010 '
@@ -300,6 +300,18 @@ def test_is_world_path_tells_files_from_package_world_names(tmp_path, monkeypatc
     assert load_world('mymaze').n_cells == 1       # a bare name that is a file here is a path
 
 
+def test_world_file_path_resolves_files_and_leaves_package_world_names(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / 'mymaze').write_text('walls: [[0, 0, 1, 0], [0, 1, 1, 1]]\n')
+    assert world_file_path('task1') is None and world_file_path('task1', os.path.abspath) is None
+    assert world_file_path('maze7.xml') == 'maze7.xml'                  # written as a path: need not exist
+    assert world_file_path('mymaze') == 'mymaze'                        # a bare name that is a file here
+    assert world_file_path('mymaze', os.path.abspath) == str(tmp_path / 'mymaze')
+    elsewhere = tmp_path / 'sub'
+    elsewhere.mkdir()
+    assert world_file_path('mymaze', lambda p: str(elsewhere / p)) is None   # looked for where resolve says
+
+
 def test_a_landmark_inside_the_grid_blocks_the_moves_it_stands_in():
     """A cylinder on cell 1's centre closes the cell; one on the edge of cells 3 and 4 closes the
     drive between them only; the corner landmarks of the course mazes block nothing."""
@@ -315,3 +327,14 @@ def test_a_landmark_inside_the_grid_blocks_the_moves_it_stands_in():
         for c in range(1, plain.n_cells + 1):
             assert plain.open_neighbours(c) == [(d, plain.neighbour(c, d)) for d in 'WNES'
                                                 if not plain.has_wall(c, d) and plain.neighbour(c, d) is not None]
+
+
+@pytest.mark.parametrize('name', ['task1', 'task2', 'thick_walls'])
+def test_the_neighbour_table_steps_one_cell_size_towards_each_direction(name):
+    world = load_world(name)
+    centers = world.cell_centers()
+    for k, d in enumerate(('W', 'N', 'E', 'S')):
+        step = world.cell_size * np.array(DIRECTION_VECTORS[d])
+        for cell in range(1, world.n_cells + 1):
+            beside = world.cell_at(*(centers[cell - 1] + step))
+            assert world.neighbour(cell, d) == beside and world.neighbour_table[cell - 1, k] == (beside or 0)

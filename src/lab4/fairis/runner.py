@@ -30,7 +30,7 @@ from lab4.fairis.session import RunAborted, RunOptions, Session, SimulationOver
 from lab4.maze.robots import ROBOTS
 from lab4.maze.sim_robot import SimRobot
 from lab4.maze.simulation import NOISE_PROFILES, MazeSimulation, noise_parameters
-from lab4.maze.world import MazeError, is_world_path, load_world
+from lab4.maze.world import MazeError, load_world, world_file_path
 
 START_SPEC = re.compile(r'^(random|cell:\d+|index:\d+)$')
 
@@ -137,7 +137,7 @@ def execute(controller, my_robot, user_cwd, model, reason):
     except BaseException as err:   # the controller's own error: its traceback, as Python shows it
         sys.stdout.flush()
         print(controller_traceback(err, controller), end='', file=sys.stderr, flush=True)
-        hints = [None if my_robot else my_robot_hint(err, controller, user_cwd or os.getcwd()),
+        hints = [None if my_robot else my_robot_hint(err, controller, user_cwd),
                  generation_hint(err, model, reason)]
         for hint in filter(None, hints):
             print(hint, file=sys.stderr, flush=True)
@@ -207,9 +207,9 @@ def absolute_paths(args):
         if getattr(args, name):
             setattr(args, name, os.path.abspath(os.path.expanduser(getattr(args, name))))
     if args.world:
-        path = os.path.expanduser(args.world)
-        if is_world_path(path) or os.path.isfile(path):
-            args.world = os.path.abspath(path)
+        path = world_file_path(os.path.expanduser(args.world), os.path.abspath)
+        if path is not None:
+            args.world = path
 
 
 def check(parser, args):
