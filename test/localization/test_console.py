@@ -2,10 +2,11 @@ import math
 
 import pytest
 
-from lab4.localization.bag_reader import BagStream, OdomEvent, TagEvent
-from lab4.localization.console import (COLUMNS, foreign_map_problem, id_ranges, problem_line,
-                                       step_line, summary_line)
+from lab4.localization.bag_reader import BagError, BagStream, OdomEvent, TagEvent
+from lab4.localization.console import (COLUMNS, checked_tags, foreign_map_problem, id_ranges,
+                                       problem_line, step_line, summary_line)
 from lab4.localization.localizer import ResidualSummary, Step
+from lab4.localization.tag_map import TagMapError
 
 
 def test_step_line_is_parseable():
@@ -87,3 +88,21 @@ def test_foreign_map_problem_only_when_the_map_holds_none_of_the_bag_ids():
         "bag?")
     assert foreign_map_problem(stream, {0: (1.0, 1.0, 0.3), 53: (2.0, 1.0, 0.3)}, '/t.csv') is None
     assert foreign_map_problem(_stream([ODOM]), {0: (1.0, 1.0, 0.3)}, '/t.csv') is None
+
+
+def test_checked_tags_raises_before_a_run(tmp_path):
+    path = tmp_path / 't.csv'
+    path.write_text('id,x,y,z\n50,1.0,1.0,0.3\n')
+    stream = _stream([ODOM, TAGS], tag_events=1)
+    assert set(checked_tags(stream, str(path))) == {50}
+    with pytest.raises(TagMapError) as err:
+        checked_tags(_stream([ODOM, TagEvent(1.2, ((53, 1.0, 0.0, 0.1),))]), str(path))
+    assert str(err.value) == foreign_map_problem(
+        _stream([TagEvent(1.2, ((53, 1.0, 0.0, 0.1),))]), {50: None}, str(path))
+    # An empty bag: said first when the caller needs events (the map is not even read), else
+    # left to the run's problem_line.
+    empty = _stream([], tag_arrays=2, empty_tag_arrays=2)
+    with pytest.raises(BagError) as err:
+        checked_tags(empty, str(tmp_path / 'missing.csv'), need_events=True)
+    assert str(err.value) == problem_line(empty, {}, set(), str(tmp_path / 'missing.csv'))
+    assert set(checked_tags(empty, str(path))) == {50}

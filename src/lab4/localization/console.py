@@ -12,6 +12,9 @@ lines share stdout, so `grep -E '^(motion|measurement) '` is the series.
 """
 import math
 
+from lab4.localization.bag_reader import BagError
+from lab4.localization.tag_map import TagMapError, load_tags
+
 COLUMNS = '# step stamp i j k x y heading_deg probability'
 
 
@@ -57,6 +60,19 @@ def foreign_map_problem(stream, tags, tags_path):
     detections name, else None: checked before a run, which would otherwise only end in it."""
     ids = stream.tag_ids()
     return foreign_map_line(ids, tags_path) if ids and not ids & set(tags) else None
+
+
+def checked_tags(stream, tags_path, need_events=False):
+    """The tag map `tags_path` for a run over `stream` (a BagStream), checked before the run,
+    which would otherwise only end in the problem: BagError when `need_events` and the bag has no
+    usable event (problem_line's words), TagMapError when the map holds none of its tag ids."""
+    if need_events and not stream.events:
+        raise BagError(problem_line(stream, {}, set(), tags_path))
+    tags = load_tags(tags_path)
+    foreign = foreign_map_problem(stream, tags, tags_path)
+    if foreign:
+        raise TagMapError(foreign)
+    return tags
 
 
 def problem_line(stream, counts, unknown_ids, tags_path):

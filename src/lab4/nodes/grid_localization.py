@@ -14,15 +14,14 @@ import time
 import rospy
 
 from lab4.localization.bag_reader import BagError, read_bag
-from lab4.localization.console import (COLUMNS, foreign_map_problem, problem_line, step_line,
+from lab4.localization.console import (COLUMNS, checked_tags, problem_line, step_line,
                                        summary_line)
+from lab4.localization.filter_runs import build
 from lab4.localization.grid import GridError
-from lab4.localization.grid_filter import GridFilter
 from lab4.localization.localizer import Residuals
-from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
-                                        load_defaults, make_grid, non_negative, read_param_file,
-                                        rviz_choice, whole_number)
-from lab4.localization.tag_map import TagMapError, load_tags
+from lab4.localization.settings import (SettingsError, choose_inputs, load_defaults,
+                                        non_negative, read_param_file, rviz_choice, whole_number)
+from lab4.localization.tag_map import TagMapError
 from lab4.localization.trajectory_log import TrajectoryLog, TrajectoryLogError
 from lab4.localization.trajectory_plot import write_run_file
 from lab4.localization.trajectory_score import odometry_poses
@@ -80,14 +79,10 @@ class GridLocalizationNode(object):
         started = time.time()
         try:
             stream = read_bag(bag, p['odom_topic'], p['tag_topic'])
-            tags = load_tags(tags_path)
-            foreign = foreign_map_problem(stream, tags, tags_path)
-            if foreign:
-                # Said before the run, not after a whole bag of steps that never measured.
-                raise TagMapError(foreign)
-            grid = make_grid(p)
-            localizer = GridFilter(grid, tags, initial_pose=initial, warn=self._warn,
-                                   **filter_arguments(p))
+            # Said before the run, not after a whole bag of steps that never measured.
+            tags = checked_tags(stream, tags_path)
+            localizer = build(p, tags, initial, warn=self._warn)
+            grid = localizer.grid
             rate = non_negative(p, 'rate', 0.0, '0 = as fast as possible')
             progress = non_negative(p, 'progress_percent', 0.0, '0 = none')
             subscribers = whole_number(p, 'wait_for_subscribers', 0)

@@ -17,14 +17,13 @@ import numpy as np
 from lab4.common.paths import package_path
 from lab4.common.pose2d import compose
 from lab4.localization.bag_reader import BagError, read_bag
-from lab4.localization.console import (COLUMNS, foreign_map_problem, problem_line, step_line,
-                                       summary_line)
+from lab4.localization.console import COLUMNS, checked_tags, problem_line, step_line, summary_line
+from lab4.localization.filter_runs import build
 from lab4.localization.grid import GridError
-from lab4.localization.grid_filter import GridFilter
 from lab4.localization.localizer import Residuals
 from lab4.localization.settings import (SettingsError, choose_inputs, filter_arguments,
-                                        load_defaults, make_grid, number)
-from lab4.localization.tag_map import TagMapError, load_tags
+                                        load_defaults, number)
+from lab4.localization.tag_map import TagMapError
 from lab4.report.bag_view import BagView
 from lab4.report.canvas import MONO, SANS, VideoCanvas
 from lab4.report.cards import card
@@ -51,17 +50,11 @@ class BagJob(object):
             say(note)
         self.bag, self.tags_path, self.initial_pose = bag, tags, initial_pose
         self.stream = read_bag(bag, self.params['odom_topic'], self.params['tag_topic'])
-        if not self.stream.events:
-            raise BagError(problem_line(self.stream, {}, set(), tags))
-        self.tags = load_tags(tags)
-        foreign = foreign_map_problem(self.stream, self.tags, tags)
-        if foreign:
-            # Said before rendering, not after minutes of frames of a filter that never measured.
-            raise TagMapError(foreign)
-        self.grid = make_grid(self.params)
-        self.filter = GridFilter(self.grid, self.tags, initial_pose=initial_pose,
-                                 warn=lambda text: say('# warning: %s' % text),
-                                 **filter_arguments(self.params))
+        # Said before rendering, not after minutes of frames of a filter that never measured.
+        self.tags = checked_tags(self.stream, tags, need_events=True)
+        self.filter = build(self.params, self.tags, initial_pose,
+                            warn=lambda text: say('# warning: %s' % text))
+        self.grid = self.filter.grid
         self.default_stem = os.path.splitext(os.path.basename(bag))[0] + '_video'
 
     def prepare(self, size, speed, fps):
