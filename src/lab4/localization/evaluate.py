@@ -21,10 +21,11 @@ from lab4.common.command_line import Parser
 from lab4.localization import filter_runs, synthetic_bag
 from lab4.localization.bag_reader import BagError, read_bag
 from lab4.localization.grid import GridError
-from lab4.localization.settings import SettingsError, filter_arguments, load_params, make_grid
+from lab4.localization.settings import SettingsError, load_params, make_grid
 from lab4.localization.tag_map import TagMapError, load_tags
 from lab4.localization.trajectory_score import (TRUTH_COLUMNS, Score, ScoreError,
-                                                odometry_estimate, read_columns, score)
+                                                odometry_cells, read_columns, score,
+                                                usable_odometry)
 
 # name, what it tests, make_synthetic_bag flags (on top of --seed and the shipped tag map).
 Scenario = namedtuple('Scenario', 'name what flags')
@@ -88,11 +89,13 @@ def evaluate(name, bag, truth_path, tags, params, resolutions, particles, seeds=
     stream = read_bag(bag, params['odom_topic'], params['tag_topic'])
     truth = read_columns(truth_path, TRUTH_COLUMNS)
     results = []
-    stamps = None
+    stamps = first = None
     for n, (cell, bins) in enumerate(resolutions):
         p = dict(params, cell=cell, heading_bins=bins)
-        grid = make_grid(p)
         run = filter_runs.run(stream.events, tags, p)
+        grid = run.localizer.grid
+        # The first resolution's grid and start score odometry alone below.
+        first = first or (grid, run.localizer.start)
         estimate = series(run.steps)
         stamps = estimate['stamp'] if stamps is None else stamps
         results.append(Result(name, 'grid', (cell, bins), score(estimate, truth, grid),
@@ -105,11 +108,9 @@ def evaluate(name, bag, truth_path, tags, params, resolutions, particles, seeds=
             if seeds > 1:
                 results.append(Result(name, 'particles', (cell, bins), median_score(scores),
                                       float(np.median([r.seconds for r in runs]))))
-    cell, bins = resolutions[0]
-    p = dict(params, cell=cell, heading_bins=bins)
-    grid = make_grid(p)
-    odometry = odometry_estimate(bag, filter_arguments(p)['start'], stamps, grid)
-    results.append(Result(name, 'odometry', (cell, bins), score(odometry, truth, grid), 0.0))
+    grid, start = first
+    odometry = odometry_cells(usable_odometry(stream.events, bag), start, stamps, grid)
+    results.append(Result(name, 'odometry', resolutions[0], score(odometry, truth, grid), 0.0))
     return results
 
 

@@ -131,24 +131,36 @@ def odometry_track(odom, start):
     return {'stamp': odom[:, 0], 'x': x, 'y': y, 'theta': theta}
 
 
-def bag_odometry(bag_path, odom_topic=DEFAULT_TOPICS['odom_topic']):
-    """odometry_poses of the bag at `bag_path` (its detections are not needed); ScoreError when
-    it cannot be read or has no usable odometry."""
-    try:
-        odom = odometry_poses(read_bag(bag_path, odom_topic, tag_topic=None).events)
-    except BagError as err:
-        raise ScoreError(str(err))
+def usable_odometry(events, bag_path):
+    """odometry_poses of the events of the bag at `bag_path`; ScoreError when there is none."""
+    odom = odometry_poses(events)
     if len(odom) == 0:
         raise ScoreError('%s has no odometry' % bag_path)
     return odom
 
 
+def bag_odometry(bag_path, odom_topic=DEFAULT_TOPICS['odom_topic']):
+    """usable_odometry of the bag at `bag_path` (its detections are not needed); ScoreError when
+    it cannot be read or has no usable odometry."""
+    try:
+        events = read_bag(bag_path, odom_topic, tag_topic=None).events
+    except BagError as err:
+        raise ScoreError(str(err))
+    return usable_odometry(events, bag_path)
+
+
 def odometry_estimate(bag_path, start, stamps, grid):
-    """Odometry alone as an estimate: the bag's odom poses composed with the start pose.
+    """odometry_cells of the bag at `bag_path`'s odometry."""
+    return odometry_cells(bag_odometry(bag_path), start, stamps, grid)
+
+
+def odometry_cells(odom, start, stamps, grid):
+    """Odometry alone as an estimate: the odom poses `odom` (odometry_poses) composed with the
+    start pose.
 
     Interpolated at `stamps` (the estimate's), with cells from `grid` and probability 1.
     """
-    x, y, theta = pose_at(odometry_track(bag_odometry(bag_path), start), stamps)
+    x, y, theta = pose_at(odometry_track(odom, start), stamps)
     i, j, k = Grid.one_based(*grid.clipped_index(x, y, theta))
     return {'stamp': stamps, 'i': i, 'j': j, 'k': k, 'x': x, 'y': y, 'theta': theta,
             'probability': np.ones(len(stamps))}
