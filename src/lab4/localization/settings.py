@@ -143,7 +143,7 @@ def _bounded(params, name, strict):
 def filter_arguments(params):
     """GridFilter keyword arguments (SI units, radians) from `params` (degrees where named so)."""
     n = lambda name: number(params, name)
-    strict = {'translation_step', 'rotation_step_deg', 'noise_angle_deg', 'bearing_noise_deg'}
+    strict = {'rotation_step_deg', 'noise_angle_deg', 'bearing_noise_deg'}
     rad = lambda name: math.radians(_bounded(params, name, name in strict))
     return dict(
         start=(n('start_x'), n('start_y'), math.radians(n('start_theta_deg'))),
