@@ -38,6 +38,18 @@ def test_wrong_kinds_name_the_parameter(params, value, default, message):
     assert str(err.value) == message
 
 
+def test_a_minimum_is_said_with_its_meaning(params):
+    params['~rate'] = -0.5
+    with pytest.raises(ParamError) as err:
+        typed_param('rate', 1.0, minimum=0, meaning='0 = as fast as possible')
+    assert str(err.value) == 'parameter ~rate must be >= 0 (0 = as fast as possible), not -0.5'
+    with pytest.raises(ParamError) as err:
+        typed_param('rate', 1.0, minimum=0)
+    assert str(err.value) == 'parameter ~rate must be >= 0, not -0.5'
+    params['~rate'] = 0
+    assert typed_param('rate', 1.0, minimum=0) == 0.0
+
+
 def test_relative_paths_are_taken_from_the_launch_directory(params, monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv('HOME', '/home/student')

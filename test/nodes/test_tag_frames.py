@@ -77,6 +77,16 @@ def test_a_bad_rate_is_one_error_line(run, capsys, rate, expected):
     assert capsys.readouterr().err == 'error: %s\n' % expected
 
 
+@pytest.mark.parametrize('delay, expected', [
+    (-1, 'parameter ~start_delay must be >= 0, not -1'),
+    ('nan', "parameter /tag_frames/start_delay must be a finite number, got 'nan'"),
+])
+def test_a_bad_start_delay_is_one_error_line(run, capsys, delay, expected):
+    # A negative delay would reach time.sleep, which raises ValueError: a traceback.
+    assert run({'bag': SYNTHETIC_BAG, 'start_delay': delay})[0] == 2
+    assert capsys.readouterr().err == 'error: %s\n' % expected
+
+
 def test_publishes_every_detection_array_in_order_then_ends(run, capsys):
     status, node = run({'bag': SYNTHETIC_BAG, 'rate': 0, 'start_delay': 0})
     assert status == 0

@@ -27,16 +27,21 @@ def _cast(value, kind):
     return result
 
 
-def typed_param(name, default):
-    """~name cast to the type of `default` (floats finite, bools true/false, ints whole)."""
+def typed_param(name, default, minimum=None, meaning=None):
+    """~name cast to the type of `default` (floats finite, bools true/false, ints whole), and
+    with `minimum` at least that (`meaning` of the minimum, if given, is said in the error)."""
     value = rospy.get_param('~' + name, default)
     try:
-        return _cast(value, type(default))
+        result = _cast(value, type(default))
     except (TypeError, ValueError):
         kind = {float: 'a finite number', int: 'a whole number', bool: 'true or false'}.get(
             type(default), 'a ' + type(default).__name__)
         raise ParamError('parameter %s must be %s, got %r'
                          % (rospy.resolve_name('~' + name), kind, value))
+    if minimum is not None and result < minimum:
+        raise ParamError('parameter ~%s must be >= %g%s, not %g'
+                         % (name, minimum, ' (%s)' % meaning if meaning else '', result))
+    return result
 
 
 def user_path(path):

@@ -38,10 +38,8 @@ class TagFramesNode(object):
             if self.bag is None:
                 raise ParamError('parameter ~bag not set (roslaunch lab4 tag_frames.launch bag:=BAG, '
                                  'or rosrun lab4 tag_frames _bag:=BAG)')
-            rate = typed_param('rate', 1.0)
-            if rate < 0:
-                raise ParamError('parameter ~rate must be >= 0 (0 = as fast as possible), not %g' % rate)
-            start_delay = typed_param('start_delay', 1.0)
+            rate = typed_param('rate', 1.0, minimum=0, meaning='0 = as fast as possible')
+            start_delay = typed_param('start_delay', 1.0, minimum=0)
             stream = read_bag(user_path(self.bag), self.odom_topic, self.tag_topic)
         except (ParamError, BagError) as err:
             print('error: %s' % err, file=sys.stderr, flush=True)
