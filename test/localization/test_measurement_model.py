@@ -142,7 +142,7 @@ def test_floor_scoring_and_its_bound(grid, model):
     out = model.floor_likelihood(detections, i.ravel(), j.ravel(), thetas)
     total = ranges.ravel()[:, None] * out
     assert (total <= ranges.ravel()[:, None] + 1e-15).all()
-    assert total.sum() <= model.floor_bound(detections, window) < 20.0 * total.sum()
+    assert total.sum() <= model.floor_bound(detections, window, ranges) < 20.0 * total.sum()
     # At the true cell and bin the floor's state scores about as a state of the cell's spread.
     a, b = grid.index(2.05, 2.95, math.radians(40))[:2]
     k = int(np.argmax(total.reshape(30, 30, grid.nk)[a - 10, b - 15]))

@@ -166,25 +166,32 @@ class GridFilter(Localizer):
         centres = (g.xs[index[0]], g.ys[index[1]], index[2] * g.bin_width + heading_offset)
         return self.measurement_model.update(seen, centres, fields)[0]
 
-    def _floor_is_negligible(self, seen, total):
-        """True when the floor's states cannot hold more than SPARSE_TOLERANCE of the posterior:
-        first by the crude bound floor x their number, else by the measurement's own bound of
-        its likelihood summed over them."""
+    def _floor_ranges(self, seen, total):
+        """The floor's range factors (MeasurementModel.floor_ranges over its window) when its
+        states must be scored, or None when they cannot hold more than SPARSE_TOLERANCE of the
+        posterior (`total` so far; sparse updates only): first by the crude bound floor x their
+        number, else by the measurement's own bound of its likelihood summed over them."""
         b = self.state
+        model = self.measurement_model
         limit = SPARSE_TOLERANCE * total
-        return (b.floor * b.floor_count <= limit
-                or b.floor * self.measurement_model.floor_bound(seen, b.window) <= limit)
+        sparse = self.threshold > 0 and total > TINY_NORMAL
+        if sparse and b.floor * b.floor_count <= limit:
+            return None
+        ranges = model.floor_ranges(seen, b.window)
+        if sparse and b.floor * model.floor_bound(seen, b.window, ranges) <= limit:
+            return None
+        return ranges
 
-    def _score_floor(self, seen, best):
+    def _score_floor(self, seen, ranges, best):
         """The floor's states scored by `seen`, in chunks of cells in decreasing order of their
-        range factors' product (an upper bound of their states' likelihood), until no state of
-        the next chunk could reach `threshold` x the best posterior so far (`best`: at first the
-        listed states'). Returns (index, fields) of the states kept, their weights the
+        range factors' product (`ranges`: an upper bound of their states' likelihood), until no
+        state of the next chunk could reach `threshold` x the best posterior so far (`best`: at
+        first the listed states'). Returns (index, fields) of the states kept, their weights the
         posterior."""
         b = self.state
         model = self.measurement_model
         i0, _, j0, j1 = b.window
-        ranges = model.floor_ranges(seen, b.window).ravel()
+        ranges = ranges.ravel()
         order = np.argsort(-ranges, kind='stable')
         nj, nk = j1 - j0, self.states.nk
         thetas = np.arange(nk) * self.states.bin_width + b.heading_offset
@@ -213,14 +220,14 @@ class GridFilter(Localizer):
         posterior = fields[W] * self._score(seen, b.index, fields, b.heading_offset)
         fields[W] = posterior
         total = float(posterior.sum())
-        tiny = TINY_NORMAL
         floor = None
-        if b.floor > 0 and (not self.threshold > 0 or not (
-                total > tiny and self._floor_is_negligible(seen, total))):
-            floor = self._score_floor(seen, float(posterior.max()) if len(posterior) else 0.0)
+        ranges = self._floor_ranges(seen, total) if b.floor > 0 else None
+        if ranges is not None:
+            floor = self._score_floor(seen, ranges,
+                                      float(posterior.max()) if len(posterior) else 0.0)
             total += float(floor[1][W].sum())
             self.counts['dense_updates'] += 1
-        if not (math.isfinite(total) and total > tiny):
+        if not (math.isfinite(total) and total > TINY_NORMAL):
             self._collapsed(stamp, seen, total)
             self._settle()
             return False

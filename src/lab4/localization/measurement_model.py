@@ -24,6 +24,7 @@ the range factors of a cell are shared by its bins, and their product bounds eve
 states' likelihood.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -45,6 +46,13 @@ TURN = np.array([1.0, -1.0])
 def _floored(gaussian, eps):
     gaussian[gaussian < TINY] = 0.0
     return eps + (1.0 - eps) * gaussian
+
+
+# Of one tag, for every cell (i, j) of the grid, each (nx, ny): the distance from the cell's centre
+# to the tag, the most the floor's bearing factors of a detection of it can sum to over the cell's
+# bins, the bearing factor's variance of the cell's floor states (_bearing_spread) and the world
+# direction from the centre to the tag.
+TagCells = namedtuple('TagCells', 'distance bins spread bearing')
 
 
 class DetectionModel(object):
@@ -197,22 +205,25 @@ class MeasurementModel(DetectionModel):
         return out * self._scale ** count, count, len(detections) - count
 
     def _tag_cells(self, tag_id):
-        """(the distance from every cell's centre of the grid to tag `tag_id`, the most the floor's
-        bearing factors of a detection of it can sum to over a cell's bins), each (nx, ny) and
-        made once per tag: the floor's bound and scoring read them for every cell of the grid,
-        and computed there they cost several times the rest of that work."""
+        """TagCells of tag `tag_id`, made once per tag: the floor's bound and scoring read them
+        for every cell of the grid, and computed there they cost several times the rest of that
+        work."""
         cells = self._cells.get(tag_id)
         if cells is None:
             g = self.grid
             tx, ty = self.tags[tag_id][:2]
-            distance = np.hypot(tx - g.xs[:, None], ty - g.ys[None, :])
+            shape = (g.nx, g.ny)
+            dx = np.ascontiguousarray(np.broadcast_to(tx - g.xs[:, None], shape))
+            dy = np.ascontiguousarray(np.broadcast_to(ty - g.ys[None, :], shape))
+            distance = np.hypot(dx, dy)
             spread = self._bearing_spread(distance)
             # Sum over the bins of a peak-(sigma_b / sqrt(S)) Gaussian: at most one bin's worth
             # plus its integral over the bins' spacing, and at most one per bin.
             bins = np.minimum(np.sqrt(self.bearing_noise ** 2 / spread) * (
                 1.0 + np.sqrt(2.0 * math.pi * spread) / g.bin_width), g.nk)
-            cells = self._cells[tag_id] = (distance,
-                                           g.nk * self.outlier + (1.0 - self.outlier) * bins)
+            cells = self._cells[tag_id] = TagCells(
+                distance, g.nk * self.outlier + (1.0 - self.outlier) * bins, spread,
+                np.arctan2(dy, dx))
         return cells
 
     def floor_ranges(self, detections, window):
@@ -227,7 +238,7 @@ class MeasurementModel(DetectionModel):
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
                 continue
-            z = self._tag_cells(tag_id)[0][i0:i1, j0:j1] - math.hypot(x, y)
+            z = self._tag_cells(tag_id).distance[i0:i1, j0:j1] - math.hypot(x, y)
             gaussian = math.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * z * z / spread, LOWEST))
             out = out * (self.outlier + (1.0 - self.outlier) * gaussian)
@@ -244,17 +255,15 @@ class MeasurementModel(DetectionModel):
         bin (centre headings `thetas`): (m, nk), the range factors times the bearing factors, all
         at the cells' and bins' centres with their uniform spread added to the noise (a state of
         the floor has no mean of its own)."""
-        g = self.grid
         noise = self.bearing_noise ** 2
         keep = 1.0 - self.outlier
         out = None
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
                 continue
-            tx, ty = self.tags[tag_id][:2]
-            dx, dy = tx - g.xs[i], ty - g.ys[j]
-            spread = self._bearing_spread(self._tag_cells(tag_id)[0][i, j])[:, None]
-            off = (np.arctan2(dy, dx) - math.atan2(y, x))[:, None] - thetas
+            cells = self._tag_cells(tag_id)
+            spread = cells.spread[i, j][:, None]
+            off = (cells.bearing[i, j] - math.atan2(y, x))[:, None] - thetas
             off -= np.rint(off * (0.5 / math.pi)) * (2.0 * math.pi)
             gaussian = np.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * off * off / spread, LOWEST))
@@ -262,14 +271,13 @@ class MeasurementModel(DetectionModel):
             out = factor if out is None else out * factor
         return out
 
-    def floor_bound(self, detections, window):
+    def floor_bound(self, detections, window, ranges):
         """An upper bound of the sum of P(z | state) over the floor's states of the cells
-        `window`: the range factors' product summed over the cells times the most the bearing
-        factors of one detection can sum to over the bins (the others' are at most 1), the
-        smallest over the detections."""
+        `window`: the range factors' product (`ranges`, floor_ranges of the window) summed over
+        the cells times the most the bearing factors of one detection can sum to over the bins
+        (the others' are at most 1), the smallest over the detections."""
         i0, i1, j0, j1 = window
-        ranges = self.floor_ranges(detections, window)
-        sums = [float((ranges * self._tag_cells(tag_id)[1][i0:i1, j0:j1]).sum())
+        sums = [float((ranges * self._tag_cells(tag_id).bins[i0:i1, j0:j1]).sum())
                 for tag_id, _, _, _ in detections if tag_id in self.tags]
         return min(sums, default=math.inf)
 
