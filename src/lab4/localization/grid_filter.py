@@ -160,11 +160,10 @@ class GridFilter(Localizer):
         """Mean number of listed states after a step (the work a step does)."""
         return self._held[0] / max(self._held[1], 1)
 
-    def _score(self, seen, index, fields, heading_offset):
-        """P(z | state) of the states (index, fields), whose fields take the update in place."""
-        g = self.states
-        centres = (g.xs[index[0]], g.ys[index[1]], index[2] * g.bin_width + heading_offset)
-        return self.measurement_model.update(seen, centres, fields)[0]
+    def _score(self, seen, fields):
+        """P(z | state) of the listed states, whose `fields` (a copy of theirs) take the update
+        in place."""
+        return self.measurement_model.update(seen, self.state.centres(), fields)[0]
 
     def _floor_ranges(self, seen, total):
         """The floor's range factors (MeasurementModel.floor_ranges over its window) when its
@@ -217,7 +216,7 @@ class GridFilter(Localizer):
     def _update(self, stamp, seen):
         b = self.state
         fields = b.fields.copy()
-        posterior = fields[W] * self._score(seen, b.index, fields, b.heading_offset)
+        posterior = fields[W] * self._score(seen, fields)
         fields[W] = posterior
         total = float(posterior.sum())
         floor = None

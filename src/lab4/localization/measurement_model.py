@@ -69,6 +69,9 @@ class DetectionModel(object):
         self.range_noise = range_noise
         self.bearing_noise = bearing_noise
         self.outlier = outlier_probability
+        self.inlier = 1.0 - outlier_probability
+        # The range's and the bearing's noise variance.
+        self.noises = (range_noise ** 2, bearing_noise ** 2)
         self.tags = dict(tags)
 
     def at_poses(self, x, y, theta, detections):
@@ -89,9 +92,8 @@ class DetectionModel(object):
         the bearing (a full turn): subtracting it per detection turns the peak-1 factors into a
         probability density, so likelihoods under different noise values can be compared."""
         root = math.sqrt(2.0 * math.pi)
-        return (math.log(self.outlier * MAX_RANGE + (1.0 - self.outlier) * root * self.range_noise)
-                + math.log(self.outlier * 2.0 * math.pi
-                           + (1.0 - self.outlier) * root * self.bearing_noise))
+        return (math.log(self.outlier * MAX_RANGE + self.inlier * root * self.range_noise)
+                + math.log(self.outlier * 2.0 * math.pi + self.inlier * root * self.bearing_noise))
 
 
 class MeasurementModel(DetectionModel):
@@ -103,8 +105,6 @@ class MeasurementModel(DetectionModel):
         DetectionModel.__init__(self, tags, range_noise, bearing_noise, outlier_probability)
         self.grid = grid
         self.closest = (0.5 * grid.cell) ** 2
-        self.inlier = 1.0 - outlier_probability
-        self.noises = (range_noise ** 2, bearing_noise ** 2)
         # A factor is (1 - eps) sqrt(noise) (G' + eps / ((1 - eps) sqrt(noise))), G' = exp(-z / 2)
         # / sqrt(S): update() works with the bracket and multiplies by the constants once.
         keep = [self.inlier * math.sqrt(noise) for noise in self.noises]
@@ -135,9 +135,9 @@ class MeasurementModel(DetectionModel):
 
     def update(self, detections, centres, fields):
         """Score the known-id detections for the states whose cell and bin centres are `centres`
-        ((3, n): x, y, heading) and whose weight, mean offsets and covariances are `fields`
-        (Belief.fields rows, updated in place). Returns (the product of P(z | state), or None
-        when no detection has a known id; number used; number unknown).
+        (x, y, heading, each (n,): Belief.centres()) and whose weight, mean offsets and
+        covariances are `fields` (Belief.fields rows, updated in place). Returns (the product of
+        P(z | state), or None when no detection has a known id; number used; number unknown).
 
         Every detection's range and bearing are linearised at the states' means before the
         update and applied one after the other (_scalar), each innovation less what the earlier
@@ -219,10 +219,10 @@ class MeasurementModel(DetectionModel):
             spread = self._bearing_spread(distance)
             # Sum over the bins of a peak-(sigma_b / sqrt(S)) Gaussian: at most one bin's worth
             # plus its integral over the bins' spacing, and at most one per bin.
-            bins = np.minimum(np.sqrt(self.bearing_noise ** 2 / spread) * (
+            bins = np.minimum(np.sqrt(self.noises[1] / spread) * (
                 1.0 + np.sqrt(2.0 * math.pi * spread) / g.bin_width), g.nk)
             cells = self._cells[tag_id] = TagCells(
-                distance, g.nk * self.outlier + (1.0 - self.outlier) * bins, spread,
+                distance, g.nk * self.outlier + self.inlier * bins, spread,
                 np.arctan2(dy, dx))
         return cells
 
@@ -232,7 +232,7 @@ class MeasurementModel(DetectionModel):
         to the noise) of the cells `window` (i0, i1, j0, j1): (nx, ny)."""
         i0, i1, j0, j1 = window
         g = self.grid
-        noise = self.range_noise ** 2
+        noise = self.noises[0]
         spread = noise + g.cell ** 2 / 12.0
         out = 1.0
         for tag_id, x, y, _ in detections:
@@ -241,13 +241,13 @@ class MeasurementModel(DetectionModel):
             z = self._tag_cells(tag_id).distance[i0:i1, j0:j1] - math.hypot(x, y)
             gaussian = math.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * z * z / spread, LOWEST))
-            out = out * (self.outlier + (1.0 - self.outlier) * gaussian)
+            out = out * (self.outlier + self.inlier * gaussian)
         return out
 
     def _bearing_spread(self, distance):
         """The bearing factor's variance for a floor state at `distance` from the tag."""
         g = self.grid
-        return (self.bearing_noise ** 2 + g.bin_width ** 2 / 12.0
+        return (self.noises[1] + g.bin_width ** 2 / 12.0
                 + g.cell ** 2 / (12.0 * np.maximum(distance, 0.5 * g.cell) ** 2))
 
     def floor_likelihood(self, detections, i, j, thetas):
@@ -255,8 +255,7 @@ class MeasurementModel(DetectionModel):
         bin (centre headings `thetas`): (m, nk), the range factors times the bearing factors, all
         at the cells' and bins' centres with their uniform spread added to the noise (a state of
         the floor has no mean of its own)."""
-        noise = self.bearing_noise ** 2
-        keep = 1.0 - self.outlier
+        noise = self.noises[1]
         out = None
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
@@ -267,7 +266,7 @@ class MeasurementModel(DetectionModel):
             off -= np.rint(off * (0.5 / math.pi)) * (2.0 * math.pi)
             gaussian = np.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * off * off / spread, LOWEST))
-            factor = self.outlier + keep * gaussian
+            factor = self.outlier + self.inlier * gaussian
             out = factor if out is None else out * factor
         return out
 
