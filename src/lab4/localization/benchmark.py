@@ -30,6 +30,11 @@ from lab4.localization.tag_map import TagMapError, load_tags
 MODES = {'known': ('known',), 'unknown': ('unknown',), 'both': ('known', 'unknown')}
 
 
+def median(values):
+    """The median of `values`, a float (for the printed figures)."""
+    return float(np.median(values))
+
+
 def peak_memory_mb():
     """Peak resident memory of this process so far (ru_maxrss is in KiB on Linux)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -54,7 +59,6 @@ def repeated(repeats, stream, tags, params, initial_pose, particles=0, seed=0):
     times = [run_once(stream, tags, params, initial_pose, particles, seed)
              for _ in range(repeats)]
     first = times[0]
-    median = lambda values: float(np.median(values))
     figures = dict(first, repeats=repeats, memory=times[-1]['memory'],
                    run=median([t['run'] for t in times]), cpu=median([t['cpu'] for t in times]))
     figures['seconds'] = {phase: median([t['seconds'][phase] for t in times])
@@ -124,12 +128,12 @@ def main(argv=None):
             print('particle filter, %d particles (seed 0), known start, same parameters:'
                   % args.particles)
             params = dict(defaults, cell=resolutions[0][0], heading_bins=resolutions[0][1])
-            print(report(repeated(args.repeats, stream, tags, params, 'known', args.particles),
-                         read_seconds), flush=True)
+            seed0 = repeated(args.repeats, stream, tags, params, 'known', args.particles)
+            print(report(seed0, read_seconds), flush=True)
             if args.seeds > 1:
-                runs = [run_once(stream, tags, params, 'known', args.particles, seed)
-                        for seed in range(args.seeds)]
-                median = lambda values: float(np.median(values))
+                # Seed 0's figures are the ones just printed: the filters are deterministic.
+                runs = [seed0] + [run_once(stream, tags, params, 'known', args.particles, seed)
+                                  for seed in range(1, args.seeds)]
                 (fm, fp), (pm, pp) = [[median([r['residuals'][kind][n] for r in runs])
                                        for n in (0, 1)] for kind in (0, 1)]
                 print('  over the seeds 0..%d (medians): filter %.2f s; predictive median %.3f m '
