@@ -24,6 +24,7 @@ the range factors of a cell are shared by its bins, and their product bounds eve
 states' likelihood.
 """
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -47,6 +48,13 @@ def _floored(gaussian, eps):
     return eps + (1.0 - eps) * gaussian
 
 
+# Of one tag, for every cell (i, j) of the grid, each (nx, ny): the distance from the cell's centre
+# to the tag, the most the floor's bearing factors of a detection of it can sum to over the cell's
+# bins, the bearing factor's variance of the cell's floor states (_bearing_spread) and the world
+# direction from the centre to the tag.
+TagCells = namedtuple('TagCells', 'distance bins spread bearing')
+
+
 class DetectionModel(object):
     """P(z | pose) of a detection of one of `tags` (id -> world x, y, z): the range and bearing
     factors above, at continuous poses (the particle filter's) and as a density."""
@@ -61,6 +69,9 @@ class DetectionModel(object):
         self.range_noise = range_noise
         self.bearing_noise = bearing_noise
         self.outlier = outlier_probability
+        self.inlier = 1.0 - outlier_probability
+        # The range's and the bearing's noise variance.
+        self.noises = (range_noise ** 2, bearing_noise ** 2)
         self.tags = dict(tags)
 
     def at_poses(self, x, y, theta, detections):
@@ -81,9 +92,8 @@ class DetectionModel(object):
         the bearing (a full turn): subtracting it per detection turns the peak-1 factors into a
         probability density, so likelihoods under different noise values can be compared."""
         root = math.sqrt(2.0 * math.pi)
-        return (math.log(self.outlier * MAX_RANGE + (1.0 - self.outlier) * root * self.range_noise)
-                + math.log(self.outlier * 2.0 * math.pi
-                           + (1.0 - self.outlier) * root * self.bearing_noise))
+        return (math.log(self.outlier * MAX_RANGE + self.inlier * root * self.range_noise)
+                + math.log(self.outlier * 2.0 * math.pi + self.inlier * root * self.bearing_noise))
 
 
 class MeasurementModel(DetectionModel):
@@ -95,8 +105,6 @@ class MeasurementModel(DetectionModel):
         DetectionModel.__init__(self, tags, range_noise, bearing_noise, outlier_probability)
         self.grid = grid
         self.closest = (0.5 * grid.cell) ** 2
-        self.inlier = 1.0 - outlier_probability
-        self.noises = (range_noise ** 2, bearing_noise ** 2)
         # A factor is (1 - eps) sqrt(noise) (G' + eps / ((1 - eps) sqrt(noise))), G' = exp(-z / 2)
         # / sqrt(S): update() works with the bracket and multiplies by the constants once.
         keep = [self.inlier * math.sqrt(noise) for noise in self.noises]
@@ -127,9 +135,9 @@ class MeasurementModel(DetectionModel):
 
     def update(self, detections, centres, fields):
         """Score the known-id detections for the states whose cell and bin centres are `centres`
-        ((3, n): x, y, heading) and whose weight, mean offsets and covariances are `fields`
-        (Belief.fields rows, updated in place). Returns (the product of P(z | state), or None
-        when no detection has a known id; number used; number unknown).
+        (x, y, heading, each (n,): Belief.centres()) and whose weight, mean offsets and
+        covariances are `fields` (Belief.fields rows, updated in place). Returns (the product of
+        P(z | state), or None when no detection has a known id; number used; number unknown).
 
         Every detection's range and bearing are linearised at the states' means before the
         update and applied one after the other (_scalar), each innovation less what the earlier
@@ -197,22 +205,25 @@ class MeasurementModel(DetectionModel):
         return out * self._scale ** count, count, len(detections) - count
 
     def _tag_cells(self, tag_id):
-        """(the distance from every cell's centre of the grid to tag `tag_id`, the most the floor's
-        bearing factors of a detection of it can sum to over a cell's bins), each (nx, ny) and
-        made once per tag: the floor's bound and scoring read them for every cell of the grid,
-        and computed there they cost several times the rest of that work."""
+        """TagCells of tag `tag_id`, made once per tag: the floor's bound and scoring read them
+        for every cell of the grid, and computed there they cost several times the rest of that
+        work."""
         cells = self._cells.get(tag_id)
         if cells is None:
             g = self.grid
             tx, ty = self.tags[tag_id][:2]
-            distance = np.hypot(tx - g.xs[:, None], ty - g.ys[None, :])
+            shape = (g.nx, g.ny)
+            dx = np.ascontiguousarray(np.broadcast_to(tx - g.xs[:, None], shape))
+            dy = np.ascontiguousarray(np.broadcast_to(ty - g.ys[None, :], shape))
+            distance = np.hypot(dx, dy)
             spread = self._bearing_spread(distance)
             # Sum over the bins of a peak-(sigma_b / sqrt(S)) Gaussian: at most one bin's worth
             # plus its integral over the bins' spacing, and at most one per bin.
-            bins = np.minimum(np.sqrt(self.bearing_noise ** 2 / spread) * (
+            bins = np.minimum(np.sqrt(self.noises[1] / spread) * (
                 1.0 + np.sqrt(2.0 * math.pi * spread) / g.bin_width), g.nk)
-            cells = self._cells[tag_id] = (distance,
-                                           g.nk * self.outlier + (1.0 - self.outlier) * bins)
+            cells = self._cells[tag_id] = TagCells(
+                distance, g.nk * self.outlier + self.inlier * bins, spread,
+                np.arctan2(dy, dx))
         return cells
 
     def floor_ranges(self, detections, window):
@@ -221,22 +232,22 @@ class MeasurementModel(DetectionModel):
         to the noise) of the cells `window` (i0, i1, j0, j1): (nx, ny)."""
         i0, i1, j0, j1 = window
         g = self.grid
-        noise = self.range_noise ** 2
+        noise = self.noises[0]
         spread = noise + g.cell ** 2 / 12.0
         out = 1.0
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
                 continue
-            z = self._tag_cells(tag_id)[0][i0:i1, j0:j1] - math.hypot(x, y)
+            z = self._tag_cells(tag_id).distance[i0:i1, j0:j1] - math.hypot(x, y)
             gaussian = math.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * z * z / spread, LOWEST))
-            out = out * (self.outlier + (1.0 - self.outlier) * gaussian)
+            out = out * (self.outlier + self.inlier * gaussian)
         return out
 
     def _bearing_spread(self, distance):
         """The bearing factor's variance for a floor state at `distance` from the tag."""
         g = self.grid
-        return (self.bearing_noise ** 2 + g.bin_width ** 2 / 12.0
+        return (self.noises[1] + g.bin_width ** 2 / 12.0
                 + g.cell ** 2 / (12.0 * np.maximum(distance, 0.5 * g.cell) ** 2))
 
     def floor_likelihood(self, detections, i, j, thetas):
@@ -244,32 +255,28 @@ class MeasurementModel(DetectionModel):
         bin (centre headings `thetas`): (m, nk), the range factors times the bearing factors, all
         at the cells' and bins' centres with their uniform spread added to the noise (a state of
         the floor has no mean of its own)."""
-        g = self.grid
-        noise = self.bearing_noise ** 2
-        keep = 1.0 - self.outlier
+        noise = self.noises[1]
         out = None
         for tag_id, x, y, _ in detections:
             if tag_id not in self.tags:
                 continue
-            tx, ty = self.tags[tag_id][:2]
-            dx, dy = tx - g.xs[i], ty - g.ys[j]
-            spread = self._bearing_spread(self._tag_cells(tag_id)[0][i, j])[:, None]
-            off = (np.arctan2(dy, dx) - math.atan2(y, x))[:, None] - thetas
+            cells = self._tag_cells(tag_id)
+            spread = cells.spread[i, j][:, None]
+            off = (cells.bearing[i, j] - math.atan2(y, x))[:, None] - thetas
             off -= np.rint(off * (0.5 / math.pi)) * (2.0 * math.pi)
             gaussian = np.sqrt(noise / spread) * np.exp(
                 np.maximum(-0.5 * off * off / spread, LOWEST))
-            factor = self.outlier + keep * gaussian
+            factor = self.outlier + self.inlier * gaussian
             out = factor if out is None else out * factor
         return out
 
-    def floor_bound(self, detections, window):
+    def floor_bound(self, detections, window, ranges):
         """An upper bound of the sum of P(z | state) over the floor's states of the cells
-        `window`: the range factors' product summed over the cells times the most the bearing
-        factors of one detection can sum to over the bins (the others' are at most 1), the
-        smallest over the detections."""
+        `window`: the range factors' product (`ranges`, floor_ranges of the window) summed over
+        the cells times the most the bearing factors of one detection can sum to over the bins
+        (the others' are at most 1), the smallest over the detections."""
         i0, i1, j0, j1 = window
-        ranges = self.floor_ranges(detections, window)
-        sums = [float((ranges * self._tag_cells(tag_id)[1][i0:i1, j0:j1]).sum())
+        sums = [float((ranges * self._tag_cells(tag_id).bins[i0:i1, j0:j1]).sum())
                 for tag_id, _, _, _ in detections if tag_id in self.tags]
         return min(sums, default=math.inf)
 
