@@ -141,6 +141,8 @@ def test_noise_parameters():
     for bad in (-0.1, float('nan'), float('inf'), 'x', None, True):
         with pytest.raises(ValueError, match='^noise parameter lidar_sigma must be a finite number >= 0, not '):
             noise_parameters({'lidar_sigma': bad})
+    with pytest.raises(ValueError, match='^noise parameter lidar_sigma must be a finite number >= 0'):
+        noise_parameters({'lidar_sigma': 10 ** 400})   # too large for a float: OverflowError
     with pytest.raises(ValueError, match=r'^noise must be a profile \(default, noisy\) or a mapping of '
                                          r'lidar_sigma, encoder_slip, compass_sigma, not \[1, 2\]$'):
         noise_parameters([1, 2])

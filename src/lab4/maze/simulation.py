@@ -70,7 +70,7 @@ def noise_parameters(noise):
     for name, value in noise.items():
         try:
             number = math.nan if isinstance(value, bool) else float(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             number = math.nan
         if not (math.isfinite(number) and number >= 0.0):
             raise ValueError('noise parameter %s must be a finite number >= 0, not %r' % (name, value))
