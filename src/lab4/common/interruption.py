@@ -99,7 +99,12 @@ def hard_stop(line=LINE, status=INTERRUPTED):
 
 def _on_sigint(number, frame):
     if _state['interrupted']:
-        hard_stop('%s again: stopped at once' % LINE)
+        # Not in this handler: it interrupts the main thread anywhere, maybe inside a write to a
+        # file a callback then closes (a reentrant call that failed and lost the closing line).
+        # A thread of its own takes the files' locks as any other thread does; not a daemon, so
+        # the process cannot end before it has.
+        threading.Thread(target=hard_stop, args=('%s again: stopped at once' % LINE,)).start()
+        return
     _state['interrupted'] = True
     timer = threading.Timer(GRACE, hard_stop, ('%s: still running %g s later, stopped' % (LINE, GRACE),))
     timer.daemon = True

@@ -126,11 +126,13 @@ class Session(object):
     def _stopped_hard(self):
         """A hard stop (lab4.common.interruption): the run is closed as __exit__ would, with its
         closing line."""
-        self._close()
-        if self.closing:
-            self.closing('was stopped by force: %s' % (
-                'it went on after Ctrl-C' if interruption.interrupted() else
-                'it went on after the simulation had ended and it had been stopped'))
+        try:
+            self._close()
+        finally:
+            if self.closing:
+                self.closing('was stopped by force: %s' % (
+                    'it went on after Ctrl-C' if interruption.interrupted() else
+                    'it went on after the simulation had ended and it had been stopped'))
 
     def _hard_stop(self):
         interruption.hard_stop(line=None, status=interruption.INTERRUPTED if interruption.interrupted()
