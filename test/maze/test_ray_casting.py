@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from lab4.maze.generator import generate
-from lab4.maze.ray_casting import (FAN_MIN_OBSTACLES, cast_rays, frame_edges, landmark_circles, line_of_sight,
-                                   wall_edges, wall_frames)
+from lab4.maze.ray_casting import (FAN_MIN_OBSTACLES, ArenaBox, cast_rays, frame_edges, inverse_directions,
+                                   landmark_circles, line_of_sight, wall_edges, wall_frames)
 from lab4.maze.robots import HAMBOT, ROSBOT
-from lab4.maze.world import Landmark, Wall, World, load_world
+from lab4.maze.world import Landmark, Wall, World, load_world, package_worlds
 
 HALF = 0.006        # half the default wall width
 
@@ -105,3 +105,64 @@ def test_a_lidar_fan_among_many_obstacles_gives_the_same_distances_bit_for_bit(m
 def test_a_fan_step_that_does_not_fit_the_angles_is_refused(task2):
     with pytest.raises(ValueError, match='no fan'):
         cast_rays(0.0, 0.0, ROSBOT.lidar_angles, wall_edges(task2.walls), landmark_circles([]), step=0.01)
+
+
+def test_the_arena_box_is_the_closed_boundary_of_the_outermost_walls(task2):
+    box = ArenaBox.of(task2.walls)
+    assert box.faces == (-2.5 + HALF, 2.5 - HALF, -2.5 + HALF, 2.5 - HALF)
+    assert box.walls.sum() == 4 and all(abs(w.x1) == abs(w.x2) == 2.5 or abs(w.y1) == abs(w.y2) == 2.5
+                                        for w, member in zip(task2.walls, box.walls) if member)
+    assert box.contains(0.0, 0.0) and box.contains(2.49, -2.49) and not box.contains(2.4945, 0.0)
+    # A boundary side made of several walls still closes the box; a gap in it, or walls of two
+    # widths along it, do not.
+    split = [w for w in task2.walls if not (w.x1 == w.x2 == -2.5)]
+    west = [Wall(-2.5, 2.5, -2.5, 0.0, 0.012), Wall(-2.5, 0.0, -2.5, -2.5, 0.012)]
+    assert ArenaBox.of(split + west).faces == box.faces
+    assert ArenaBox.of(split + west[:1] + [Wall(-2.5, -0.1, -2.5, -2.5, 0.012)]) is None
+    assert ArenaBox.of(split + west[:1] + [west[1]._replace(width=0.02)]) is None
+    assert ArenaBox.of(split) is None and ArenaBox.of([]) is None
+    assert ArenaBox.of(load_world('open_world').walls) is None
+
+
+def _box_worlds():
+    """Every shipped world whose outer walls close a box, and random mazes of make_maze's
+    generator (lattice walls, landmarks in the corners or none, with and without loops)."""
+    worlds = [load_world(name) for name in package_worlds()]
+    worlds += [generate(size, seed=seed, landmarks=marks, loops=loops).world()
+               for size, seed, marks, loops in ((2, 1, 'corners', 0.0), (3, 2, 'none', 0.5), (5, 3, 'corners', 0.3),
+                                                (7, 4, 'corners', 0.0), (12, 5, 'none', 0.3), (17, 6, 'corners', 0.2))]
+    return [w for w in worlds if ArenaBox.of(w.walls) is not None]
+
+
+@pytest.mark.parametrize('model', [ROSBOT, HAMBOT], ids=lambda m: m.name)
+def test_the_arena_box_fast_path_gives_the_general_distances(model):
+    # Random poses inside the box (in the open, on and inside inner walls and landmarks), random
+    # headings: the boundary's distances from the box and the rest from cast_rays are the
+    # general intersection's, within 1e-9 m, inf (nothing hit) at the same rays.
+    worlds = _box_worlds()
+    assert {w.name for w in worlds} >= {'task1', 'task2', 'task1_walls', 'task2_landmarks'} and len(worlds) >= 10
+    rng = np.random.default_rng(11)
+    for world in worlds:
+        box = ArenaBox.of(world.walls)
+        frames, circles = wall_frames(world.walls), landmark_circles(world.landmarks)
+        edges, inner = frame_edges(frames), frame_edges(frames[~box.walls])
+        x_lo, x_hi, y_lo, y_hi = box.faces
+        poses = rng.uniform([x_lo, y_lo, -np.pi], [x_hi, y_hi, np.pi], (40, 3))
+        for x, y, heading in poses:
+            angles = heading + model.lidar_angles
+            directions = (np.cos(angles), np.sin(angles))
+            general = cast_rays(x, y, angles, edges, circles, max_range=model.lidar_max_range,
+                                step=model.lidar_step, directions=directions)
+            fast = np.minimum(cast_rays(x, y, angles, inner, circles, step=model.lidar_step, directions=directions),
+                              box.distances(x, y, inverse_directions(*directions)))
+            fast[fast > model.lidar_max_range] = np.inf
+            assert np.array_equal(np.isinf(fast), np.isinf(general)), (world.name, x, y, heading)
+            seen = np.isfinite(general)
+            assert np.abs(fast[seen] - general[seen]).max() < 1e-9, (world.name, x, y, heading)
+
+
+def test_a_ray_along_an_axis_meets_the_box_face_ahead(task2):
+    box = ArenaBox.of(task2.walls)
+    dx, dy = np.array([1.0, 0.0, -1.0, 0.0]), np.array([0.0, 1.0, 0.0, -1.0])
+    assert box.distances(0.5, -1.0, inverse_directions(dx, dy)) == pytest.approx(
+        [2.0 - HALF, 3.5 - HALF, 3.0 - HALF, 1.5 - HALF], abs=1e-12)

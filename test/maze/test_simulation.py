@@ -5,6 +5,7 @@ import pytest
 
 from lab4.maze.collision import ROBOT_RADIUS
 from lab4.maze.drive import body_velocity
+from lab4.maze.generator import generate
 from lab4.maze.ray_casting import cast_rays
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
@@ -228,3 +229,28 @@ def test_the_lidar_of_every_step_is_the_range_image_cast_afresh(world):
         fresh[(fresh < model.lidar_min_range) | (fresh > model.lidar_max_range)] = np.inf
         assert np.array_equal(robot.get_lidar_range_image(), fresh), k
     assert kept > 30
+
+
+@pytest.mark.parametrize('model', [ROSBOT, HAMBOT], ids=lambda m: m.name)
+@pytest.mark.parametrize('name', ['task1', 'task2_landmarks', 'maze'])
+def test_the_lidar_reads_the_same_with_and_without_the_arena_box(name, model):
+    # Two simulations driven alike (a wander: ahead, spinning when the front is near), one with
+    # its lidar's box fast path switched off: the same readings at every step.
+    world = generate(7, seed=2, landmarks='corners', loops=0.3).world() if name == 'maze' else load_world(name)
+    fast, general = (MazeSimulation(world, world.start(3), model=model) for _ in range(2))
+    assert fast.box is not None
+    general.box = None
+    front = slice(model.lidar_rays * 3 // 8, model.lidar_rays * 5 // 8)
+    inside = 0
+    for _ in range(400):
+        ranges = fast.lidar()
+        expected = general.lidar()
+        assert np.array_equal(np.isinf(ranges), np.isinf(expected))
+        assert np.abs(ranges - expected)[np.isfinite(expected)].max(initial=0.0) <= 1e-9
+        inside += fast.box.contains(fast.x, fast.y)
+        turn = 20.0 if np.min(ranges[front]) > 0.4 else -20.0
+        for sim in (fast, general):
+            sim.set_wheel_velocities(20.0, turn)
+            sim.step()
+        assert (fast.x, fast.y, fast.theta) == (general.x, general.y, general.theta)
+    assert inside == 400

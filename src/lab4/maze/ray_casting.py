@@ -63,10 +63,10 @@ def _circle_hits(dx, dy, cx, cy, r, inside):
     inf where the ray misses; from inside a circle (`inside`) its far side. Arguments broadcast."""
     along = dx * cx + dy * cy
     disc = along * along - (cx * cx + cy * cy - r * r)
-    hit = disc >= 0.0
-    t = along + np.where(inside, 1.0, -1.0) * np.sqrt(np.where(hit, disc, 0.0))
-    t[~hit | (t < 0.0)] = np.inf
-    return t
+    with np.errstate(invalid='ignore'):
+        root = np.sqrt(disc)                        # nan where the ray misses
+    t = along + root * np.where(inside, 1.0, -1.0) if np.any(inside) else along - root
+    return np.where(t >= 0.0, t, np.inf)            # nan (a miss) >= 0 is False
 
 
 def _fan_pairs(first, step, n, lo, width):
@@ -168,6 +168,79 @@ def _fan_hits(angles, step, dx, dy, sides, circles):
         r, k = ray[split:], owner[split:]
         dense[k, r] = _circle_hits(dx[r], dy[r], *(v[k - n_sides] for v in circles))
     return dense.min(axis=0, initial=np.inf)
+
+
+class ArenaBox(object):
+    """The closed box of a world's outermost walls, for the lidar's fast path: from inside it, a
+    ray leaves the box through the nearer of the two inner faces it heads for (one per axis), so
+    its distance to the boundary walls is two products and a minimum per ray, and only the other
+    walls and the landmarks need cast_rays' intersection; the same distances to within round-off
+    (test/maze/test_ray_casting.py checks 1e-9 m). In a course maze the four boundary walls are
+    the sides whose windows of rays are widest: most of the ray-obstacle pairs.
+
+    `of(walls)`: None unless the walls along the extreme x and y of all walls close the box, each
+    side covered from corner to corner by walls of one width. `faces`: the inner faces' (x_lo,
+    x_hi, y_lo, y_hi); `walls`: (n,) bool, the walls that make the box."""
+
+    def __init__(self, faces, walls):
+        self.faces, self.walls = faces, walls
+        x_lo, x_hi, y_lo, y_hi = faces
+        self._high = np.array([[x_hi], [y_hi]])
+        self._low = np.array([[x_lo], [y_lo]])
+
+    @classmethod
+    def of(cls, walls):
+        if not len(walls):
+            return None
+        seg = np.array([w[:5] for w in walls], dtype=float)
+        x1, y1, x2, y2, width = seg.T
+        box = (x1.min(), x2.min()), (x1.max(), x2.max()), (y1.min(), y2.min()), (y1.max(), y2.max())
+        (x_lo, x_hi, y_lo, y_hi) = (min(box[0]), max(box[1]), min(box[2]), max(box[3]))
+        members = np.zeros(len(seg), dtype=bool)
+        faces = []
+        # (the side's line, walls along it, their extent along the side, the side's span, inwards)
+        for line, along, lo, hi, span, inwards in (
+                (x_lo, (x1 == x_lo) & (x2 == x_lo), y1, y2, (y_lo, y_hi), 1.0),
+                (x_hi, (x1 == x_hi) & (x2 == x_hi), y1, y2, (y_lo, y_hi), -1.0),
+                (y_lo, (y1 == y_lo) & (y2 == y_lo), x1, x2, (x_lo, x_hi), 1.0),
+                (y_hi, (y1 == y_hi) & (y2 == y_hi), x1, x2, (x_lo, x_hi), -1.0)):
+            widths = width[along]
+            if not len(widths) or not (widths == widths[0]).all() or not _covers(
+                    np.minimum(lo[along], hi[along]), np.maximum(lo[along], hi[along]), *span):
+                return None
+            members |= along
+            faces.append(line + inwards * widths[0] / 2.0)
+        if not (faces[0] < faces[1] and faces[2] < faces[3]):
+            return None
+        return cls(tuple(faces), members)
+
+    def contains(self, x, y):
+        """True when (x, y) lies strictly inside the inner faces."""
+        x_lo, x_hi, y_lo, y_hi = self.faces
+        return x_lo < x < x_hi and y_lo < y < y_hi
+
+    def distances(self, x, y, inverse):
+        """(n,) distance from (x, y), inside, to the box's inner faces along each ray; `inverse`
+        (2, n): 1 / each ray's x and y components, huge but finite for a zero component (the
+        face it never meets then lies beyond any range)."""
+        origin = ((x,), (y,))
+        return np.maximum((self._high - origin) * inverse, (self._low - origin) * inverse).min(axis=0)
+
+
+def inverse_directions(dx, dy):
+    """(2, n) 1 / the x and y components of unit rays (1e300 for a zero one), for ArenaBox."""
+    along = np.vstack((dx, dy))
+    return 1.0 / np.where(along == 0.0, 1e-300, along)
+
+
+def _covers(starts, ends, lo, hi):
+    """True when the intervals [starts[i], ends[i]] together cover [lo, hi] without a gap."""
+    reach = lo
+    for start, end in sorted(zip(starts.tolist(), ends.tolist())):
+        if start > reach:
+            return False
+        reach = max(reach, end)
+    return reach >= hi
 
 
 def cast_rays_from(xs, ys, angles, edges, circles, max_range=np.inf):
