@@ -126,15 +126,17 @@ def cast_rays(x, y, angles, edges, circles, max_range=np.inf, step=None, directi
         cx, cy, r = circles[:, 0] - x, circles[:, 1] - y, circles[:, 2]
         circles_ = (cx, cy, r, cx * cx + cy * cy < r * r)   # inside a circle: its far side is hit
     if step is None or (len(sides[0]) if sides else 0) + (len(circles_[0]) if circles_ else 0) <= FAN_MIN_OBSTACLES:
-        best = np.full(angles.shape, np.inf)
         rays = dx[np.newaxis, :], dy[np.newaxis, :]
+        nearest = []
         if sides:
-            best = np.minimum(best, _side_hits(*rays, *(v[:, np.newaxis] for v in sides)).min(axis=0))
+            nearest.append(_side_hits(*rays, *(v[:, np.newaxis] for v in sides)).min(axis=0))
         if circles_:
-            best = np.minimum(best, _circle_hits(*rays, *(v[:, np.newaxis] for v in circles_)).min(axis=0))
+            nearest.append(_circle_hits(*rays, *(v[:, np.newaxis] for v in circles_)).min(axis=0))
+        best = np.minimum(*nearest) if len(nearest) == 2 else nearest[0] if nearest else np.full(angles.shape, np.inf)
     else:
         best = _fan_hits(angles, step, dx, dy, sides, circles_)
-    best[best > max_range] = np.inf
+    if max_range < np.inf:
+        best[best > max_range] = np.inf
     return best
 
 
