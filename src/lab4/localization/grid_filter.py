@@ -28,12 +28,13 @@ filter's update without building the whole grid at once.
 
 Estimate: the most likely state (its cell's centre and bin's heading, `estimate: cell`), or the
 probability-weighted mean pose of the states around it (`estimate: mean`: the cells within
-`estimate_window` metres, at least one, and the neighbouring heading bins; circular mean of
-their headings), composed with `pending`. The printed state is the one holding the estimate,
+`estimate_window` metres, at least one, and the heading bins within `estimate_window_angle`,
+10 degrees, at least one; circular mean of their headings), composed with `pending`. The printed state is the one holding the estimate,
 its probability that state's. A window, not every state, keeps a second hypothesis of global
 mode out of the mean; 1 m, not the 3 x 3 cells it was, keeps a belief that spread while no tag
 was in view whole (on the evaluation's edge loop the max error was 0.30 m with a 0.5 m window,
-0.22 m with 1 m).
+0.22 m with 1 m). Both are lengths, not counts: a window of one heading bin was 10 degrees at the
+default and 5 at 5-degree bins, and made the finer grid the worse (docs/localization.md).
 
 Collapse guard: a measurement whose posterior sums to 0 (or below the smallest normal number,
 which cannot be normalised) or is not finite (a wrong map, an impossible detection,
@@ -46,10 +47,12 @@ import math
 import numpy as np
 
 from lab4.common.memory_limit import require_memory
-from lab4.localization.belief import MT, MX, W, Belief
+from lab4.localization import elementwise
+from lab4.localization.belief import MT, MX, MY, W, Belief
 from lab4.localization.localizer import START, Localizer
 from lab4.localization.measurement_model import MeasurementModel
 from lab4.localization.motion_model import MotionModel
+from lab4.localization.recovery import Recovery
 
 ESTIMATES = ('mean', 'cell')
 # Largest share of a measurement's posterior that the floor's states could hold before they are
@@ -86,13 +89,15 @@ class GridFilter(Localizer):
                  noise_angle=math.radians(10.0), drift_noise=math.radians(1.0),
                  translation_step=0.06, rotation_step=math.radians(7.0), range_noise=0.05,
                  bearing_noise=math.radians(5.0), outlier_probability=1e-3, belief_floor=1e-6,
-                 estimate='mean', estimate_window=1.0, margin=1.0, active_threshold=1e-6,
+                 estimate='mean', estimate_window=1.0, estimate_window_angle=math.radians(10.0),
+                 margin=1.0, active_threshold=1e-6, recovery_alpha_slow=0.01, recovery_alpha_fast=0.3, recovery_ratio=0.01,
                  warn=None):
         if initial_pose not in ('known', 'unknown'):
             raise ValueError('initial_pose must be known or unknown, got %r' % (initial_pose,))
         if not 0.0 <= belief_floor < 1.0:
             raise ValueError('belief_floor must be in [0, 1), got %r' % (belief_floor,))
         for name, value in (('margin', margin), ('estimate_window', estimate_window),
+                            ('estimate_window_angle', estimate_window_angle),
                             ('initial_sigma_xy', initial_sigma_xy),
                             ('initial_sigma_theta', initial_sigma_theta)):
             if not (math.isfinite(value) and value >= 0):
@@ -108,26 +113,50 @@ class GridFilter(Localizer):
         self.floor = belief_floor
         self.threshold = active_threshold
         self.window_cells = max(int(math.ceil(estimate_window / grid.cell - 1e-9)), 1)
+        # The heading half-width in whole bins (at least one), as the cells are: one bin of 10
+        # degrees was 5 degrees at 5-degree bins, and cut a spread heading in half there.
+        self.window_bins = max(int(round(estimate_window_angle / grid.bin_width)), 1)
         self.motion = MotionModel(translation_noise, rotation_noise, noise_distance, noise_angle,
                                   drift_noise)
         self.measurement_model = MeasurementModel(self.states, self.tags, range_noise,
                                                   bearing_noise, outlier_probability)
+        self.recovery = Recovery(recovery_alpha_slow, recovery_alpha_fast, recovery_ratio)
         if initial_pose == 'unknown':
             self.state = self._uniform()
         else:
             self.state = Belief.gaussian(self.states, self.start, initial_sigma_xy,
                                          initial_sigma_theta)
-        self.counts.update(dense_updates=0, left_grid=0)
+        self.counts.update(dense_updates=0, left_grid=0, recoveries=0)
         # The number of listed states after each step and the most the belief held, for the
         # benchmark.
         self.largest_belief = self.state.size
         self._held = [0, 0]
 
+    @property
+    def area(self):
+        """The reported area's cells in `states`: (i0, i1, j0, j1)."""
+        g = self.grid
+        return (self.pad, self.pad + g.nx, self.pad, self.pad + g.ny)
+
     def _uniform(self):
         """The floor alone, uniform over the reported area and every heading (global mode's
         prior: the robot starts in the area)."""
-        g = self.grid
-        return Belief.uniform(self.states, (self.pad, self.pad + g.nx, self.pad, self.pad + g.ny))
+        return Belief.uniform(self.states, self.area)
+
+    def mix_global(self, share):
+        """Mix `share` (0 < share < 1) of the global belief (global mode's prior: uniform over
+        the reported area and every heading) into the belief, as kidnap recovery does
+        (global_reset() is share 1): the listed states keep 1 - share of their probability, the
+        floor (what it held before included) is spread over the area, so the next measurement
+        scores its states."""
+        if not 0.0 < share < 1.0:
+            raise ValueError('share must be in (0, 1), got %r' % (share,))
+        b = self.state
+        floor = share + (1.0 - share) * b.floor * b.floor_count
+        b.fields[W] *= 1.0 - share
+        b.window = self.area
+        b.floor = floor / b.floor_count
+        self._local = None
 
     @property
     def estimate_mode(self):
@@ -185,12 +214,16 @@ class GridFilter(Localizer):
         """The floor's range factors (MeasurementModel.floor_ranges over its window) when its
         states must be scored, or None when they cannot hold more than SPARSE_TOLERANCE of the
         posterior (`total` so far; sparse updates only): first by the crude bound floor x their
-        number, else by the measurement's own bound of its likelihood summed over them."""
+        number, else by the measurement's own bound of its likelihood summed over them, that
+        bound's own cheap upper bound first (MeasurementModel.quick_floor_bound)."""
         b = self.state
         model = self.measurement_model
         limit = SPARSE_TOLERANCE * total
         sparse = self.threshold > 0 and total > TINY_NORMAL
         if sparse and b.floor * b.floor_count <= limit:
+            return None
+        # floor_bound's own upper bound first: it skips the range factors of every cell.
+        if sparse and b.floor * model.quick_floor_bound(seen) <= limit:
             return None
         ranges = model.floor_ranges(seen, b.window)
         if sparse and b.floor * model.floor_bound(seen, b.window, ranges) <= limit:
@@ -201,10 +234,15 @@ class GridFilter(Localizer):
         """The floor's states scored by `seen`, in chunks of cells in decreasing order of their
         range factors' product (`ranges`: an upper bound of their states' likelihood), until no
         state of the next chunk could reach `threshold` x the best posterior so far (`best`: at
-        first the listed states'). Returns (index, fields) of the states kept, their weights the
-        posterior."""
+        first the listed states'). A state that no detection fits better than an outlier would
+        (its likelihood within twice the outlier floor eps^2 per detection, the least any state
+        has) is left to the floor: those are uniform, and listing them (every state of the area
+        after one tag's detection) would cost the next steps the whole grid. Returns (index,
+        fields) of the states kept, their weights the posterior."""
         b = self.state
         model = self.measurement_model
+        known = sum(1 for d in seen if d[0] in model.tags)
+        baseline = 2.0 * b.floor * model.outlier ** (2 * known)
         i0, _, j0, j1 = b.window
         ranges = ranges.ravel()
         order = np.argsort(-ranges, kind='stable')
@@ -219,8 +257,8 @@ class GridFilter(Localizer):
             posterior = b.floor * ranges[cells][:, None] * model.floor_likelihood(seen, i, j,
                                                                                   thetas)
             best = max(best, float(posterior.max()))
-            cell, k = np.nonzero(posterior >= self.threshold * best if self.threshold > 0
-                                 else posterior > 0)
+            cell, k = np.nonzero(posterior >= max(self.threshold * best, baseline)
+                                 if self.threshold > 0 else posterior > 0)
             index, fields = b.floor_states(i[cell], j[cell], k)
             fields[W] = posterior[cell, k]
             kept.append((index, fields))
@@ -232,9 +270,18 @@ class GridFilter(Localizer):
     def _update(self, stamp, seen):
         b = self.state
         fields = b.fields.copy()
-        posterior = fields[W] * self._score(seen, fields)
-        fields[W] = posterior
-        total = float(posterior.sum())
+        fields[W] *= self._score(seen, fields)
+        posterior = fields[W]
+        total = float(np.add.reduce(posterior))
+        if b.size:
+            share = self.recovery.share(math.log(max(total, TINY_NORMAL)) / len(seen))
+            if share:
+                # The detections stopped fitting the belief: the global belief competes.
+                self.counts['recoveries'] += 1
+                self.mix_global(share)
+                fields[W] *= 1.0 - share
+                posterior = fields[W]
+                total *= 1.0 - share
         floor = None
         ranges = self._floor_ranges(seen, total) if b.floor > 0 else None
         if ranges is not None:
@@ -276,15 +323,17 @@ class GridFilter(Localizer):
             return centre, centre, b.probability(best)
         # Probability-weighted mean pose of the listed states in the window around the most
         # likely one.
-        near = b.near(best, self.window_cells)
-        index, f = (b.index, b.fields) if near is None else (b.index[:, near], b.fields[:, near])
+        near = b.near(best, self.window_cells, self.window_bins)
+        xp, f, index = elementwise.rows(*((b.fields, b.index) if near is None
+                                          else (b.fields[:, near], b.index[:, near])))
         p = f[W]
-        total = float(np.add.reduce(p))
-        offset = np.dot(f[MX:MT], p)
+        total = float(xp.total(p))
         theta = index[2] * s.bin_width + f[MT]
-        mean = ((float(np.dot(s.xs[index[0]], p)) + offset[0]) / total,
-                (float(np.dot(s.ys[index[1]], p)) + offset[1]) / total,
-                math.atan2(float(np.dot(np.sin(theta), p)), float(np.dot(np.cos(theta), p)))
+        xs, ys = ((s.xs[index[0]], s.ys[index[1]]) if xp is elementwise.ARRAYS
+                  else (float(s.xs[index[0]]), float(s.ys[index[1]])))
+        mean = ((float(xp.dot(xs, p)) + xp.dot(f[MX], p)) / total,
+                (float(xp.dot(ys, p)) + xp.dot(f[MY], p)) / total,
+                math.atan2(float(xp.dot(xp.sin(theta), p)), float(xp.dot(xp.cos(theta), p)))
                 + b.heading_offset)
         # The printed state is the one holding the estimate.
         state = [min(max(int(math.floor((mean[0] - s.x_min) / s.cell)), 0), s.nx - 1),
@@ -339,9 +388,11 @@ class GridFilter(Localizer):
         self._restart()
 
     def _restart(self):
-        """After a new belief: it is of the pose now, and nothing of it is estimated yet."""
+        """After a new belief: it is of the pose now, nothing of it is estimated yet and the
+        detections' fit to it starts anew."""
         self.anchor = self.odom
         self._local = None
+        self.recovery.reset()
         self.largest_belief = max(self.largest_belief, self.state.size)
 
     def belief_xy(self):

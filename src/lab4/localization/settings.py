@@ -43,10 +43,12 @@ class SettingsError(ValueError):
 
 
 def load_defaults(path=CONFIG):
-    """The parameters of config/localize.yaml as a dict."""
+    """The parameters of config/localize.yaml as a dict (libyaml's parser where PyYAML has it:
+    the same values, ten times faster than the pure-Python one, a visible part of a short run;
+    a user's file goes through the Python parser, whose error messages read_param_file shows)."""
     import yaml
     with open(path) as f:
-        return yaml.safe_load(f)
+        return yaml.load(f, Loader=getattr(yaml, 'CSafeLoader', yaml.SafeLoader))
 
 
 def read_param_file(path, known):
@@ -151,8 +153,10 @@ def filter_arguments(params):
         drift_noise=rad('drift_noise_deg'),
         range_noise=n('range_noise'), bearing_noise=rad('bearing_noise_deg'),
         outlier_probability=n('outlier_probability'), belief_floor=n('belief_floor'),
-        estimate=params['estimate'], estimate_window=n('estimate_window'), margin=n('margin'),
-        active_threshold=n('active_threshold'))
+        estimate=params['estimate'], estimate_window=n('estimate_window'),
+        estimate_window_angle=rad('estimate_window_deg'), margin=n('margin'),
+        active_threshold=n('active_threshold'), recovery_alpha_slow=n('recovery_alpha_slow'),
+        recovery_alpha_fast=n('recovery_alpha_fast'), recovery_ratio=n('recovery_ratio'))
 
 
 def choose_inputs(bag, tags, default_bag, default_tags, fallback_bag, fallback_tags):

@@ -1,0 +1,121 @@
+"""One formula for every listed state at once (numpy arrays) or for one state (Python floats).
+
+The grid filter's belief mostly holds one state (on lab4.bag 78 % of the steps), and numpy's cost
+per call, about a microsecond, is then nearly all of a step: its motion and measurement updates
+are written per component (elementwise: +, -, *, / and the functions here), so that the same code
+runs on the rows of Belief.fields or, for a single state, on its column as floats, ten times
+faster. rows() picks the one or the other, store() writes the result back.
+"""
+import math
+
+import numpy as np
+
+
+SQRT_HALF = math.sqrt(0.5)
+
+
+class Arrays(object):
+    """The functions the formulas use, for numpy arrays: numpy's own, the sums over the states,
+    and the normal distribution's CDF."""
+    sqrt = staticmethod(np.sqrt)
+    exp = staticmethod(np.exp)
+    cos = staticmethod(np.cos)
+    sin = staticmethod(np.sin)
+    arctan2 = staticmethod(np.arctan2)
+    maximum = staticmethod(np.maximum)
+    rint = staticmethod(np.rint)
+    dot = staticmethod(np.dot)
+    total = staticmethod(np.add.reduce)
+
+    _table = None
+
+    def ndtr(self, x):
+        """The standard normal CDF of `x` (an array), without scipy (whose import costs more than
+        a whole run of the filter): a piecewise quintic in steps of 1/64 that matches the CDF, its
+        density and the density's slope at each step (math.erfc's values), within 4e-15 of
+        math.erfc's CDF everywhere (test_elementwise); 0 and 1 beyond +-CDF_REACH."""
+        if self._table is None:
+            self._table = _cdf_table()
+        # np.minimum and np.maximum, not np.clip: on small arrays np.clip costs ten times more.
+        u = (np.minimum(np.maximum(x, -CDF_REACH), CDF_REACH) + CDF_REACH) * CDF_STEPS
+        k = u.astype(np.intp)
+        np.minimum(k, CDF_INTERVALS - 1, out=k)
+        t = u - k
+        c = self._table[:, k]
+        return c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
+
+    def ndtrs(self, values):
+        """ndtr of each of `values` (arrays of one shape), as one array."""
+        return self.ndtr(np.array(values))
+
+
+class Floats(object):
+    """The same for Python floats (one state: its sums are itself)."""
+    sqrt = staticmethod(math.sqrt)
+    exp = staticmethod(math.exp)
+    cos = staticmethod(math.cos)
+    sin = staticmethod(math.sin)
+    arctan2 = staticmethod(math.atan2)
+    maximum = staticmethod(max)
+    # Halves to even, as np.rint.
+    rint = staticmethod(round)
+
+    @staticmethod
+    def dot(a, b):
+        return a * b
+
+    @staticmethod
+    def total(a):
+        return a
+
+    @staticmethod
+    def ndtr(x):
+        return 0.5 * math.erfc(-x * SQRT_HALF)
+
+    @staticmethod
+    def ndtrs(values):
+        return [0.5 * math.erfc(-x * SQRT_HALF) for x in values]
+
+
+# The CDF table's reach (beyond it the CDF is 0 or 1 within 1e-17) and steps per unit.
+CDF_REACH = 8.5
+CDF_STEPS = 64
+CDF_INTERVALS = int(2 * CDF_REACH * CDF_STEPS)
+
+
+def _cdf_table():
+    """(6, intervals) power-basis coefficients, in t = 0..1 across each interval, of the quintic
+    Hermite interpolant of the normal CDF f, its density d and the density's slope s = -x d."""
+    h = 1.0 / CDF_STEPS
+    x = -CDF_REACH + h * np.arange(CDF_INTERVALS + 1)
+    f = np.array([0.5 * math.erfc(-v * SQRT_HALF) for v in x.tolist()])
+    d = np.exp(-0.5 * x * x) / math.sqrt(2.0 * math.pi)
+    s = -x * d
+    f0, f1, d0, d1, s0, s1 = f[:-1], f[1:], h * d[:-1], h * d[1:], h * h * s[:-1], h * h * s[1:]
+    return np.array([
+        f0, d0, 0.5 * s0,
+        -10.0 * f0 + 10.0 * f1 - 6.0 * d0 - 4.0 * d1 - 1.5 * s0 + 0.5 * s1,
+        15.0 * f0 - 15.0 * f1 + 8.0 * d0 + 7.0 * d1 + 1.5 * s0 - s1,
+        -6.0 * f0 + 6.0 * f1 - 3.0 * d0 - 3.0 * d1 - 0.5 * s0 + 0.5 * s1])
+
+
+ARRAYS = Arrays()
+FLOATS = Floats()
+
+
+def rows(fields, index=None):
+    """(the functions, the rows of `fields` (10, n)[, the rows of `index` (3, n)]): for one
+    state its values as floats (FLOATS), else ARRAYS and the rows themselves."""
+    if fields.shape[1] == 1:
+        values = fields[:, 0].tolist()
+        return (FLOATS, values) if index is None else (FLOATS, values, index[:, 0].tolist())
+    return (ARRAYS, list(fields)) if index is None else (ARRAYS, list(fields), list(index))
+
+
+def store(fields, xp, values, start=0):
+    """Write `values` (rows start, start + 1, ... as rows() gave them, computed with `xp`) into
+    `fields`."""
+    if xp is FLOATS:
+        fields[start:start + len(values), 0] = values
+    else:
+        fields[start:start + len(values)] = values
