@@ -10,6 +10,7 @@ record is newer.
 import html
 import math
 import os
+from urllib.parse import quote
 
 from lab4.common.atomic_file import write_text
 from lab4.report.entry_errors import EntryError, cells_apart
@@ -79,7 +80,8 @@ def write_page(folder, title, settings, grade_columns, grades, submissions):
     watching, as text), figures (file names) and first (its first run's row)."""
     parts = ['<!DOCTYPE html><html><head><meta charset="utf-8"><title>%s</title><style>%s</style></head><body>'
              % (html.escape(title), STYLE), '<h1>%s</h1>' % html.escape(title)]
-    parts += ['<p>%s</p>' % html.escape(line) for line in settings]
+    parts += ['<p%s>%s</p>' % (' style="color:#b00000;font-weight:bold"' if line.startswith('WARNING') else '',
+                               html.escape(line)) for line in settings]
     parts += ['<h2>Grades</h2>', _table(grade_columns, grades, bad=lambda g: g['total'] < 0.5 * g['of']),
               '<p>Files: <a href="grades.csv">grades.csv</a>, <a href="runs.csv">runs.csv</a> (a row per run), '
               'runs/ (each run\'s record and output).</p>', '<h2>Worst run of each submission</h2><ul>']
@@ -93,7 +95,7 @@ def write_page(folder, title, settings, grade_columns, grades, submissions):
                      % (html.escape(s['name']), html.escape(row['world']), row['start'], row['start_cell'],
                         html.escape(row['status']), html.escape(row['detail']), points, row['collisions'],
                         row['cells_visited'], row['cells_total'], row['estimates_correct'], row['estimates_printed'],
-                        html.escape(output), html.escape(command),
+                        html.escape(quote(output)), html.escape(command),
                         '<br>worth watching: %s' % html.escape(s['watch']) if s['watch'] else ''))
     parts.append('</ul><h2>First start of each submission</h2>')
     for s in submissions:
@@ -103,7 +105,8 @@ def write_page(folder, title, settings, grade_columns, grades, submissions):
                          % (html.escape(s['name']), html.escape(first['world']), first['start'], first['start_cell'],
                             html.escape(first['status']), first['entries'], first['estimates_printed'],
                             first['estimates_correct']))
-            parts += ['<img src="%s" alt="%s">' % (html.escape(f), html.escape(os.path.basename(f))) for f in s['figures']]
+            parts += ['<img src="%s" alt="%s">' % (html.escape(quote(f)), html.escape(os.path.basename(f)))
+                      for f in s['figures']]
             if not s['figures']:
                 parts.append('<p>No estimate printed: no figures.</p>')
     parts.append('</body></html>\n')
