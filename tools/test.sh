@@ -15,6 +15,10 @@ export LAB4_DATA_DIR=${LAB4_DATA_DIR:-$pkg_dir/data}
 if [ -z "${ROS_HOSTNAME:-}${ROS_IP:-}" ] && ! getent hosts "$(hostname)" >/dev/null; then
   export ROS_HOSTNAME=localhost
 fi
+# What the rostests' nodes write (trajectories, plots, run files), some of it at their shutdown
+# after the checker has ended: in a folder of this run's, removed with it.
+export LAB4_TEST_OUTPUT=$(mktemp -d -t lab4_rostest_XXXXXX)
+trap 'rm -rf "$LAB4_TEST_OUTPUT"' EXIT
 results=$ws/build/test_results
 rm -rf "$results"
 mkdir -p "$results/pytest"

@@ -68,6 +68,7 @@ class TestLocalizeRviz(unittest.TestCase):
         shot = os.path.join(folder, 'screenshot.png')
         log = open(os.path.join(folder, 'xvfb_rviz.log'), 'w')
         xvfb = rviz = None
+        passed = False
         try:
             xvfb, display = start_xvfb(log)
             self.assertTrue(display, 'Xvfb did not start (see %s)' % log.name)
@@ -91,10 +92,14 @@ class TestLocalizeRviz(unittest.TestCase):
             self.assertTrue(counts, 'no screenshot taken')
             for name, n in counts.items():
                 self.assertGreaterEqual(n, MIN_PIXELS, '%s not drawn in %s' % (name, shot))
+            passed = True
         finally:
             stop(rviz)
             stop(xvfb)
             log.close()
+        # Kept only when the test failed: the screenshot and the log are what to look at then.
+        if passed:
+            shutil.rmtree(folder)
 
     @classmethod
     def tearDownClass(cls):
