@@ -15,7 +15,7 @@ from geometry_msgs.msg import Point
 
 from lab4.common.atomic_file import partial_path
 from lab4.common.command_files import check_files
-from lab4.common.interruption import INTERRUPTED, interrupted
+from lab4.common.interruption import INTERRUPTED, closing, interrupted
 from lab4.maze.world import MazeError, default_world, load_world, world_source
 from lab4.msg import CellProbabilities
 from lab4.nodes.params import ParamError, typed_param, user_path, user_world
@@ -90,6 +90,9 @@ class TaskNode(TaskReport):
         raise NotImplementedError
 
     def finish(self, result):
+        # The run has ended: after a Ctrl-C the figures may take longer than the grace before a
+        # hard stop (seconds on a loaded machine), and must still be written.
+        closing()
         written = self.log.close()
         if interrupted():       # a cut-short run's figures go to partial names, as its log
             self.cut_short()
