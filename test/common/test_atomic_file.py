@@ -96,3 +96,27 @@ def test_two_writers_leave_one_whole_file_the_last_wins(tmp_path):
     assert slow.wait(30) == 0       # A finishes last: its whole table replaces B's
     assert open(path).read().splitlines() == ['writer,row'] + ['A,%d' % n for n in range(20)]
     assert _names(tmp_path) == ['batch.csv']
+
+
+def test_a_killed_writers_temporary_goes_at_the_next_write(tmp_path):
+    target = str(tmp_path / 'run.csv')
+    child = subprocess.Popen([sys.executable, '-c', 'import sys, time\nsys.path.insert(0, %r)\n'
+                              'from lab4.common.atomic_file import AtomicFile\n'
+                              'print(AtomicFile(%r).temporary, flush=True)\ntime.sleep(60)' % (SRC, target)],
+                             stdout=subprocess.PIPE, universal_newlines=True)
+    killed = child.stdout.readline().strip()
+    child.kill()                                     # SIGKILL: no clean-up of its own
+    child.wait()
+    child.stdout.close()
+    assert os.path.exists(killed)
+    # Not its to remove: another host's writer, another target's whose name starts the same.
+    others = [str(tmp_path / ('.run.csv.%s.abcdefgh.part.csv' % who)) for who in ('elsewhere-1', 'x')]
+    others.append(str(tmp_path / ('.run.csv.b.csv.%s' % os.path.basename(killed).split('.run.csv.', 1)[1])))
+    for path in others:
+        open(path, 'w').close()
+    first = AtomicFile(target)
+    assert not os.path.exists(killed)               # the dead writer's temporary went
+    second = AtomicFile(target)
+    assert all(os.path.exists(p) for p in others + [first.temporary])     # a live writer's stays
+    first.discard()
+    second.discard()

@@ -1,9 +1,11 @@
 """Every file the package writes is written whole, then renamed into place.
 
-The data goes to a hidden temporary file beside the target (`.NAME.XXXXXX.part`, same folder, so
-the rename is atomic) and `os.replace` gives it the target's name only when it is complete. So a
-run cut short (Ctrl-C, an error, a full disk) never leaves a file that passes for a whole one,
-and two commands writing the same file at once leave one valid file: the last to finish wins.
+The data goes to a hidden temporary file beside the target (`.NAME.HOST-PID.XXXXXX.part`, same
+folder, so the rename is atomic) and `os.replace` gives it the target's name only when it is
+complete. So a run cut short (Ctrl-C, an error, a full disk) never leaves a file that passes for a
+whole one, and two commands writing the same file at once leave one valid file: the last to finish
+wins. A writer killed outright (SIGKILL, the kernel's out-of-memory killer) cannot remove its
+temporary: the next write of the same target does, when the writer was on this host and is gone.
 A target that is a symbolic link is written through it (the link stays, its file is replaced).
 
     with atomic_path('plot.png') as temporary:      # for writers that take a path
@@ -21,7 +23,9 @@ a hard stop (lab4.common.interruption) first discards every file still being wri
 import contextlib
 import errno
 import os
+import re
 import signal
+import socket
 import tempfile
 import threading
 
@@ -73,9 +77,11 @@ class AtomicFile(object):
         if os.path.isdir(self.target):
             raise IsADirectoryError(errno.EISDIR, '%s is a folder' % self.path)
         make_parent_folder(self.target)
-        ext = os.path.splitext(self.target)[1]
-        handle, self.temporary = tempfile.mkstemp(dir=os.path.dirname(self.target), suffix='.part' + ext,
-                                                  prefix='.%s.' % os.path.basename(self.target))
+        folder, name = os.path.split(self.target)
+        ext = os.path.splitext(name)[1]
+        _remove_orphans(folder, name, ext)
+        handle, self.temporary = tempfile.mkstemp(dir=folder, suffix='.part' + ext,
+                                                  prefix='.%s.%s-%d.' % (name, _host(), os.getpid()))
         os.close(handle)
         os.chmod(self.temporary, 0o666 & ~_umask())     # mkstemp's file is private; the output is not
         self.done = False
@@ -112,6 +118,37 @@ class AtomicFile(object):
             raise
         self.done = True
         self._unregister()
+
+
+def _host():
+    # No '/' in a file name; the host keeps temporaries of a shared (network) folder apart.
+    return socket.gethostname().replace('/', '_') or 'localhost'
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:             # another user's process: alive
+        pass
+    return True
+
+
+def _remove_orphans(folder, name, ext):
+    """Remove the temporaries of `name` left by writers of this host that no longer run."""
+    orphan = re.compile(r'\.%s\.%s-(\d+)\.[^.]+\.part%s$' % (re.escape(name), re.escape(_host()), re.escape(ext)))
+    try:
+        entries = os.listdir(folder)
+    except OSError:
+        return
+    for entry in entries:
+        match = orphan.match(entry)
+        if match and not _alive(int(match.group(1))):
+            try:
+                os.remove(os.path.join(folder, entry))
+            except OSError:
+                pass
 
 
 @contextlib.contextmanager
