@@ -9,31 +9,35 @@ A spec is a plain dict (it travels to Dask workers): the submission's files trav
 worker needs the package, not the submissions.
 """
 import json
+import math
 import os
 import shutil
 import signal
 import subprocess
 import time
 
-from lab4.grading.limits import MB, Limits, file_size_limit
-from lab4.grading.sandbox import BUBBLEWRAP, Sandboxed, code_root, probe, python_command, run_folder
-from lab4.maze.world import WORLDS_DIR
+from lab4.grading.limits import MB, Limits, file_size_limit, tasks_of
+from lab4.grading.sandbox import BUBBLEWRAP, Sandboxed, code_root, probe, python_command, remove_stale_runs, run_folder
+from lab4.maze.robots import ROBOTS
+from lab4.maze.world import WORLDS_DIR, load_world
 
 POLL_S = 0.1
 FILE_SLACK_BYTES = 64 * 1024  # the runner's own lines, printed beside the controller's counted output
 STARTUP_S = 20.0              # s of wall clock a run may take to its first step on top of --stall-limit
 ERRORS_KEPT = 16 * 1024       # bytes of the end of stderr a record keeps (tracebacks end there)
 _PROBED = {}                  # this process's sandbox mode, probed once
+_STALE_REMOVED = []           # whether this process has removed what killed graders left (once)
+ENTRY_STATUSES = ('ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what run_entry writes
 
 
-def sandbox_mode(wanted):
-    """The sandbox a run gets here: `wanted` ('bubblewrap' or 'limits'), or for 'auto' what this
-    machine can start (probed once per process: a Dask worker decides for itself)."""
+def sandbox_here(wanted):
+    """(mode, why) of the sandbox a run gets here: `wanted` ('bubblewrap' or 'limits'), or for
+    'auto' what this machine can start (probed once per process: a Dask worker decides for itself)."""
     if wanted != 'auto':
-        return wanted
+        return wanted, '--sandbox %s' % wanted
     if 'mode' not in _PROBED:
         _PROBED['mode'], _PROBED['why'] = probe()
-    return _PROBED['mode']
+    return _PROBED['mode'], _PROBED['why']
 
 
 def _write_tree(root, files):
@@ -44,37 +48,87 @@ def _write_tree(root, files):
             f.write(data)
 
 
+# The run's files are read through descriptors the grader opened before the run started, never by
+# their paths: without bubblewrap the run owns its folder and could put a link to a file only the
+# grader may read (/etc/shadow, under root) in the place of its output.
+def _size(fd):
+    return os.fstat(fd).st_size
+
+
 def _sim_time_of(heartbeat):
-    """The simulated time the run's heartbeat file holds (lab4.grading.run_entry), or None before
-    its first step."""
+    """The simulated time the run's heartbeat file (descriptor) holds (lab4.grading.run_entry), or
+    None before its first step (or when it holds no time: the controller can write it)."""
     try:
-        with open(heartbeat, 'rb') as f:
-            return float(f.read(64))
+        at = float(os.pread(heartbeat, 64, 0))
     except (OSError, ValueError):
         return None
+    return at if math.isfinite(at) and at >= 0 else None
 
 
-def _read_cut(path, limit, tail=False):
-    """Text of a file, at most `limit` bytes of it (its start, or with `tail` its end)."""
+def _read_cut(fd, limit, tail=False):
+    """Text of a file (descriptor), at most `limit` bytes of it (its start, or with `tail` its end)."""
     try:
-        with open(path, 'rb') as f:
-            if tail:
-                f.seek(max(0, os.path.getsize(path) - limit))
-            return f.read(limit).decode('utf-8', 'replace')
+        return os.pread(fd, limit, max(0, _size(fd) - limit) if tail else 0).decode('utf-8', 'replace')
     except OSError:
         return ''
 
 
-def _read_result(path, limits):
-    """The entry's result dict, or None when there is none (or it is not one)."""
+def _read_result(fd, limits):
+    """The entry's result, or None when there is none; ({}, why) of one that is not what
+    lab4.grading.run_entry writes: the controller can reach its file, and a forged or broken one
+    must cost its own row, never the grading (the grader reads it, and the tables are made of it)."""
     try:
-        if os.path.getsize(path) > file_size_limit(limits):
+        size = _size(fd)
+        if size == 0:
             return None
-        with open(path) as f:
-            result = json.load(f)
-    except (OSError, ValueError):
+        if size > file_size_limit(limits):
+            return {}, 'larger than the file size limit'
+        result = json.loads(os.pread(fd, size, 0))
+    except OSError:
         return None
-    return result if isinstance(result, dict) and isinstance(result.get('status'), str) else None
+    except (ValueError, RecursionError) as err:
+        return {}, 'not JSON (%s)' % type(err).__name__
+    return result, result_problem(result)
+
+
+def _number(value, low=0.0):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value >= low
+
+
+def _count(value):
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
+def result_problem(result, n_cells=None):
+    """'' when `result` has the form lab4.grading.run_entry's RunRecord.finish writes (cells in
+    1..n_cells), else the names of the fields that do not."""
+    if not isinstance(result, dict):
+        return 'not a mapping'
+    stays, lines, reads = result.get('stays'), result.get('lines'), result.get('truth_reads')
+    fields = {
+        'status': result.get('status') in ENTRY_STATUSES,
+        'detail': isinstance(result.get('detail'), str),
+        'outcome': result.get('outcome') is None or isinstance(result.get('outcome'), str),
+        'robot': result.get('robot') is None or result.get('robot') in ROBOTS,
+        'sim_time_s': _number(result.get('sim_time_s')),
+        'collisions': _count(result.get('collisions')),
+        'truth_reads': isinstance(reads, dict) and all(isinstance(k, str) and _count(v) for k, v in reads.items()),
+        'stays': isinstance(stays, list) and all(
+            isinstance(s, list) and len(s) == 5 and _count(s[0]) and 1 <= s[0] <= (n_cells or s[0])
+            and all(_number(v, -math.inf) for v in s[1:]) for s in stays),
+        'lines': isinstance(lines, list) and isinstance(stays, list) and all(
+            isinstance(line, list) and len(line) == 3 and _number(line[0])
+            and (line[1] is None or _count(line[1]) and line[1] < len(stays)) and isinstance(line[2], str)
+            for line in lines),
+    }
+    return ', '.join(name for name, good in fields.items() if not good)
+
+
+def _world_cells(spec, stage):
+    """The number of cells of the run's world, from the staged copy."""
+    world = spec['world']
+    return load_world(os.path.join(stage, 'world', world['file']) if world.get('content') is not None
+                      else world['ref']).n_cells
 
 
 def _signal_name(number):
@@ -121,7 +175,10 @@ def execute_run(spec, stop=None):
     """Run `spec` (lab4.grading.plan's run spec) sandboxed; its record (dict), or None when
     `stop` (a threading.Event) was set first."""
     limits = Limits(**spec['limits'])
-    mode = sandbox_mode(spec['sandbox'])
+    mode = sandbox_here(spec['sandbox'])[0]
+    if not _STALE_REMOVED:
+        remove_stale_runs()
+        _STALE_REMOVED.append(True)
     run_dir = run_folder()
     began = time.time()
     try:
@@ -129,51 +186,72 @@ def execute_run(spec, stop=None):
         _write_tree(os.path.join(stage, 'submission'), spec['files'])
         if spec['world'].get('content') is not None:
             _write_tree(os.path.join(stage, 'world'), {spec['world']['file']: spec['world']['content']})
+        n_cells = _world_cells(spec, stage)     # read before the run starts (without bubblewrap it could change it)
         paths = {name: os.path.join(run_dir, name) for name in ('output.txt', 'errors.txt', 'result.json', 'heartbeat')}
         files = {name: open(path, 'wb') for name, path in paths.items()}
+        readers = {name: os.open(path, os.O_RDONLY) for name, path in paths.items()}
         try:
-            entry_spec = os.path.join(stage, 'spec.json')
-            with open(entry_spec, 'w') as f:
-                json.dump({'runner_argv': runner_argv(spec, run_dir), 'limits': limits._asdict(),
-                           'seed': spec['seed'] + spec['start'], 'run_dir': run_dir,
-                           'submission_dir': os.path.join(run_dir, 'submission'),
-                           'result_fd': files['result.json'].fileno(),
-                           'heartbeat_fd': files['heartbeat'].fileno()}, f)
-            box = Sandboxed(mode, run_dir, python_command('lab4.grading.run_entry', entry_spec),
-                            files['output.txt'], files['errors.txt'],
-                            read_only=sorted({code_root(), os.path.realpath(WORLDS_DIR)}) if mode == BUBBLEWRAP else (),
-                            env={'PYTHONPATH': code_root()},
-                            pass_fds=(files['result.json'].fileno(), files['heartbeat'].fileno()))
-            killed = _watch(box, paths, limits, began, stop)
-            code = box.terminate() if killed and killed != 'stopped' else box.stop()
+            try:
+                entry_spec = os.path.join(stage, 'spec.json')
+                with open(entry_spec, 'w') as f:
+                    json.dump({'runner_argv': runner_argv(spec, run_dir), 'limits': limits._asdict(),
+                               'seed': spec['seed'] + spec['start'], 'run_dir': run_dir,
+                               'submission_dir': os.path.join(run_dir, 'submission'),
+                               'grader_pid': None if mode == BUBBLEWRAP else os.getpid(),
+                               # the run's user is the grader's, not one of its own: its tasks count too
+                               'processes_already': tasks_of(os.getuid()) if mode != BUBBLEWRAP and os.geteuid() else 0,
+                               'result_fd': files['result.json'].fileno(),
+                               'heartbeat_fd': files['heartbeat'].fileno()}, f)
+                box = Sandboxed(mode, run_dir, python_command('lab4.grading.run_entry', entry_spec),
+                                files['output.txt'], files['errors.txt'],
+                                read_only=sorted({code_root(), os.path.realpath(WORLDS_DIR)}) if mode == BUBBLEWRAP else (),
+                                env={'PYTHONPATH': code_root()},
+                                pass_fds=(files['result.json'].fileno(), files['heartbeat'].fileno()))
+                killed = _watch(box, readers, limits, began, stop)
+                code = box.terminate() if killed and killed != 'stopped' else box.stop()
+            finally:
+                for f in files.values():
+                    f.close()
+            record = _record(mode, readers, limits, n_cells, killed, code)
         finally:
-            for f in files.values():
-                f.close()
-        if killed == 'stopped':
-            return None
-        result = _read_result(paths['result.json'], limits) or {}
-        if killed:
-            status, detail = killed           # the record keeps what the run did until then
-        elif result:
-            status, detail = result['status'], result.get('detail') or ''
-        else:
-            status, detail = _without_result(code, limits)
-        record = {
-            'status': status, 'detail': detail, 'sandbox': mode,
-            'robot': result.get('robot'), 'outcome': result.get('outcome'),
-            'sim_time_s': result.get('sim_time_s', _sim_time_of(paths['heartbeat']) or 0.0),
-            'collisions': result.get('collisions', 0), 'truth_reads': result.get('truth_reads', {}),
-            'stays': result.get('stays', []), 'lines': result.get('lines', []),
-            'output': _read_cut(paths['output.txt'], limits.output_mb * MB),
-            'errors': _read_cut(paths['errors.txt'], ERRORS_KEPT, tail=True),
-        }
+            for fd in readers.values():
+                os.close(fd)
     finally:
         shutil.rmtree(run_dir, ignore_errors=True)
-    record['wall_s'] = round(time.time() - began, 2)
+    if record is not None:
+        record['wall_s'] = round(time.time() - began, 2)
     return record
 
 
-def _watch(box, paths, limits, began, stop):
+def _record(mode, readers, limits, n_cells, killed, code):
+    """The run's record from its files (descriptors) and how it ended (_watch's `killed`, the exit
+    status `code`); None for a run stopped by `stop`."""
+    if killed == 'stopped':
+        return None
+    result, problem = _read_result(readers['result.json'], limits) or ({}, '')
+    if not problem:
+        problem = result_problem(result, n_cells) if result else ''
+    if problem:
+        result = {}
+        status, detail = 'error', "its result was not the one the grader's run writes (forged or broken: %s)" % problem
+    elif killed:
+        status, detail = killed           # the record keeps what the run did until then
+    elif result:
+        status, detail = result['status'], result.get('detail') or ''
+    else:
+        status, detail = _without_result(code, limits)
+    return {
+        'status': status, 'detail': detail, 'sandbox': mode,
+        'robot': result.get('robot'), 'outcome': result.get('outcome'),
+        'sim_time_s': result.get('sim_time_s', _sim_time_of(readers['heartbeat']) or 0.0),
+        'collisions': result.get('collisions', 0), 'truth_reads': result.get('truth_reads', {}),
+        'stays': result.get('stays', []), 'lines': result.get('lines', []),
+        'output': _read_cut(readers['output.txt'], limits.output_mb * MB),
+        'errors': _read_cut(readers['errors.txt'], ERRORS_KEPT, tail=True),
+    }
+
+
+def _watch(box, readers, limits, began, stop):
     """Wait for the run to end; None when it ended by itself, else why it was stopped: (status,
     detail), or 'stopped' for `stop`."""
     last_time, last_progress = None, began
@@ -185,7 +263,7 @@ def _watch(box, paths, limits, began, stop):
         except subprocess.TimeoutExpired:
             pass
         now = time.time()
-        at = _sim_time_of(paths['heartbeat'])
+        at = _sim_time_of(readers['heartbeat'])
         if at != last_time:
             last_time, last_progress = at, now
         if stop is not None and stop.is_set():
@@ -195,7 +273,7 @@ def _watch(box, paths, limits, began, stop):
             return 'timeout', 'still running after the wall-clock limit of %g s%s' % (limits.wall_s, where)
         if now - last_progress > limits.stall_s + (STARTUP_S if last_time is None else 0.0):
             return 'timeout', 'no simulated progress for %g s of wall clock%s' % (limits.stall_s, where)
-        printed = sum(os.path.getsize(paths[name]) for name in ('output.txt', 'errors.txt'))
+        printed = sum(_size(readers[name]) for name in ('output.txt', 'errors.txt'))
         if printed > output_cap:
             return 'output', 'printed more than the output limit of %g MiB; the output is cut there' % limits.output_mb
 
