@@ -177,8 +177,8 @@ class ArenaBox(object):
     ray leaves the box through the nearer of the two inner faces it heads for (one per axis), so
     its distance to the boundary walls is two products and a minimum per ray, and only the other
     walls and the landmarks need cast_rays' intersection; the same distances to within round-off
-    (test/maze/test_ray_casting.py checks 1e-9 m). In a course maze the four boundary walls are
-    the sides whose windows of rays are widest: most of the ray-obstacle pairs.
+    (test/maze/test_ray_casting.py checks 1e-9 m). In an open arena (task1) the boundary is all
+    the walls there are.
 
     `of(walls)`: None unless the walls along the extreme x and y of all walls close the box, each
     side covered from corner to corner by walls of one width. `faces`: the inner faces' (x_lo,
@@ -196,8 +196,8 @@ class ArenaBox(object):
             return None
         seg = np.array([w[:5] for w in walls], dtype=float)
         x1, y1, x2, y2, width = seg.T
-        box = (x1.min(), x2.min()), (x1.max(), x2.max()), (y1.min(), y2.min()), (y1.max(), y2.max())
-        (x_lo, x_hi, y_lo, y_hi) = (min(box[0]), max(box[1]), min(box[2]), max(box[3]))
+        x_lo, x_hi = min(x1.min(), x2.min()), max(x1.max(), x2.max())
+        y_lo, y_hi = min(y1.min(), y2.min()), max(y1.max(), y2.max())
         members = np.zeros(len(seg), dtype=bool)
         faces = []
         # (the side's line, walls along it, their extent along the side, the side's span, inwards)
