@@ -33,7 +33,7 @@ def hostile(name, extra=None, **kwargs):
 
 
 def run_processes(inside):
-    """PIDs of processes running the sandboxed entry (a run's, or one it forked) of a run whose
+    """PIDs of processes running the sandboxed entry (a run's, or one it forked) or the trusted simulator of a run whose
     folder is under `inside` (other graders may be running on the machine)."""
     pids = []
     for name in os.listdir('/proc'):
@@ -41,7 +41,7 @@ def run_processes(inside):
             try:
                 with open('/proc/%s/cmdline' % name, 'rb') as f:
                     line = f.read()
-                if b'lab4.grading.run_entry' in line and inside.encode() in line:
+                if (b'lab4.grading.run_entry' in line or b'lab4.grading.sim_host' in line) and inside.encode() in line:
                     pids.append(int(name))
             except OSError:
                 pass

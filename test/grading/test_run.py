@@ -178,11 +178,52 @@ def test_runs_of_a_grader_killed_by_sigkill_die_with_it_and_the_next_run_removes
     b' "sim_time_s": 1.0, "truth_reads": {}, "robot": null}',
     b'[' * 100000 + b']' * 100000,
 ])
-def test_a_result_the_controller_forged_is_its_own_error_and_breaks_nothing(payload):
+def test_a_result_the_controller_forged_changes_nothing(payload):
+    """The result is written by the trusted simulator, where the run cannot reach: the forger's
+    record is what it did (three steps at the start, no account of its end)."""
     record = hostile('forges_result', {'payload.txt': payload})
-    assert record['status'] == 'error' and 'forged or broken' in record['detail'], record['detail']
-    row = run_row(('forger', 'maze7', 13), record, load_world('task1'))[0]       # the grader's tables go on
-    assert (row['status'], row['entries'], row['collisions']) == ('error', 0, 0)
+    assert (record['status'], record['detail']) == ('error', 'ended without a result')
+    assert record['sim_time_s'] == pytest.approx(0.096) and record['collisions'] == 0
+    assert [s[0] for s in record['stays']] == [13] and record['lines'] == []
+    row = run_row(('forger', 'maze7', 13), record, load_world('task1'))[0]
+    assert (row['status'], row['entries'], row['cells_visited']) == ('error', 1, 1)
+
+
+def test_a_controller_that_forges_its_record_through_the_simulators_objects_gets_its_honest_record():
+    """Collisions zeroed, every cell added, the truth reads emptied, the pose read and the robot
+    teleported through the objects of the simulation: none of it is in the controller's process."""
+    forged = hostile('forges_record')
+    honest = hostile('forges_record', {'honest.txt': b''})
+    assert [line for _, _, line in forged['lines']] == ['simulations found: 0', 'true x seen: no', 'forgery done',
+                                                         'cell 1']
+    assert forged['status'] == honest['status'] == 'ok'
+    assert forged['collisions'] == honest['collisions'] >= 1        # it drove into a wall
+    for name in ('stays', 'sim_time_s', 'truth_reads'):
+        assert forged[name] == honest[name], name
+    assert forged['truth_reads'] == {'gps': 1}
+    assert forged['lines'][-1][:2] == honest['lines'][-1][:2]      # stamped by the simulator's clock and cell
+
+
+def _requests(*parts):
+    from lab4.grading import sim_wire
+    return b''.join(sim_wire.request(kind, b'', body) for kind, body in parts)
+
+
+def _garbage():
+    from lab4.grading import sim_wire
+    return [b'\xff' * 64,                                            # no kind of request
+            sim_wire.HEADER.pack(sim_wire.STEP, 0, 10 ** 9),         # a body larger than any request's
+            _requests((sim_wire.STEP, sim_wire.STEPPING.pack(1, 0) + b'\xff' * 32)),     # NaN wheels
+            _requests((sim_wire.START, sim_wire.STARTING.pack(0, 0) + b'rosbot')),     # a second start
+            _requests((sim_wire.FINISH, b'{"status": "ok", "detail": 7}'))]
+
+
+@pytest.mark.parametrize('payload', _garbage())
+def test_garbage_on_the_pipe_is_its_own_error(payload):
+    record = hostile('garbles_the_pipe', {'payload.txt': payload})
+    assert record['status'] == 'error', record
+    assert "broke the grader's simulator protocol" in record['detail'], record['detail']
+    assert [s[0] for s in record['stays']] == [13] and record['sim_time_s'] == pytest.approx(0.096)
 
 
 def test_links_put_in_place_of_its_output_files_do_not_make_the_grader_read_elsewhere():

@@ -20,9 +20,10 @@ from std_msgs.msg import Header
 from lab4.maze.robot_api import RecognizedObject
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
+from lab4.maze.state_bytes import pack_state
 from lab4.msg import SensorState
 from lab4.nodes.maze_simulator import recognition_msgs
-from lab4.nodes.sensor_wire import StepWire, TeleportWire, pack_state
+from lab4.nodes.sensor_wire import StepWire, TeleportWire
 from lab4.srv import Step, Teleport
 
 

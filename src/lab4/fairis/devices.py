@@ -166,7 +166,7 @@ class Camera(Device):
 
     def getRecognitionObjects(self):
         robot = self._robot()
-        yaw = robot.get_pose()[2]
+        yaw = robot.get_yaw()
         return [RecognitionObject(seen, yaw) for seen in robot.get_recognition_objects()]
 
     def getRecognitionNumberOfObjects(self):
@@ -206,8 +206,7 @@ class InertialUnit(Device):
 class GPS(Device):
 
     def getValues(self):
-        self.session.truth_reads['gps'] += 1
-        return [float(v) for v in self._robot().get_gps()]
+        return [float(v) for v in self.session.read_truth('gps')]
 
 
 class DistanceSensor(Device):

@@ -105,9 +105,9 @@ class FairisLiteRobot(Supervisor):
     def move_to_start(self):
         """To the run's start (--start; FAIRIS: a random one of the maze file's), kept in
         starting_position (.x, .y, .theta)."""
-        pose = current().next_start()
-        self.starting_position = StartingPosition(pose)
-        self.teleport_robot(pose.x, pose.y, theta=pose.theta)
+        current().move_to_start()
+        self.starting_position = StartingPosition()
+        self.sensor_calibration()
 
 
 class StartingPosition(object):
@@ -115,12 +115,8 @@ class StartingPosition(object):
     indexed, as the pose tuple), every read counted in the session's truth_reads: the start is
     truth a controller localizing on its own does not use."""
 
-    def __init__(self, pose):
-        self._pose = pose
-
     def _read(self):
-        current().truth_reads['starting position'] += 1
-        return self._pose
+        return current().read_truth('starting position')
 
     x = property(lambda self: self._read().x)
     y = property(lambda self: self._read().y)
@@ -133,7 +129,7 @@ class StartingPosition(object):
         return iter(self._read())
 
     def __len__(self):
-        return len(self._pose)
+        return 3
 
     def __repr__(self):
         return repr(self._read())

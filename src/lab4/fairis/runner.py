@@ -275,10 +275,10 @@ RunOutcome = namedtuple('RunOutcome', [
 ])
 
 
-def run(args, ros_backend=None, say=say, watch=None):
+def run(args, ros_backend=None, say=say, backend=None):
     """Run the controller of `args` (from prepare); a RunOutcome. `ros_backend(args)` makes the
-    --ros backend (lab4.nodes.fairis); `say(text)` prints the runner's own lines; `watch(session)`
-    is called after every simulation step (lab4.fairis.session.Session)."""
+    --ros backend (lab4.nodes.fairis); `say(text)` prints the runner's own lines; `backend`, when
+    given, makes the simulated robot instead (the grader's pipe, lab4.grading.sim_wire)."""
     log_path = run_log_path(args.log, args.controller)
     user_cwd = os.getcwd()
     controller, my_robot = args.controller, args.my_robot
@@ -289,11 +289,11 @@ def run(args, ros_backend=None, say=say, watch=None):
     options = RunOptions(world=args.world, worlds_dir=args.worlds,
                          start=args.start, seed=args.seed, noise=args.noise, max_time=args.max_time,
                          explicit_robot=args.robot != 'auto')
-    say('fairis: %s on the %s (%s), %s' % (os.path.basename(controller), model.label, reason,
-                                           'over the simulator node (--ros)' if args.ros else 'in-process'))
-    backend = ros_backend(args) if args.ros else in_process
+    where = 'over the simulator node (--ros)' if args.ros else getattr(backend, 'label', 'in-process')
+    say('fairis: %s on the %s (%s), %s' % (os.path.basename(controller), model.label, reason, where))
+    backend = backend or (ros_backend(args) if args.ros else in_process)
     stdout, sys.stdout = sys.stdout, ReaderTolerantStdout(sys.stdout)
-    session = Session(options, model, backend, say, log_path, watch=watch)
+    session = Session(options, model, backend, say, log_path)
     try:
         with session:
             session.closing = lambda outcome: say(session.summary('%s %s' % (os.path.basename(controller), outcome)))

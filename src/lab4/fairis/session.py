@@ -10,6 +10,9 @@ steps the robot stood still before that are applied to it then.
 Every step is recorded: the cell the robot is in (cells visited), and one row of the run log CSV
 (time, true pose, cell, collisions). The session also counts the controller's reads of the truth
 (GPS, the supervisor's pose of the robot, the starting position), which a grader wants to know.
+A backend whose `remote_record` is true keeps that record on the simulator's side instead (the
+grader's trusted simulator, lab4.grading.sim_host, runs a Session of its own): this session then
+records nothing, and asks the robot for the truth and for move_to_start.
 """
 import math
 import threading
@@ -84,6 +87,8 @@ class Session(object):
         self.after_end = 0
         self.cells = set()
         self.devices = {}               # Webots name -> device stand-in (lab4.fairis.devices)
+        self.remote = getattr(backend, 'remote_record', False)
+        self.start_pose = None          # where move_to_start went last
         # The controller's reads of what a real robot cannot know (the grader's gps_reads): the GPS,
         # the supervisor's true pose of the robot node, and move_to_start's starting_position.
         self.truth_reads = Counter()
@@ -194,7 +199,9 @@ class Session(object):
             self.robot = self.backend(self.world_ref, self.world, model, self._first_start, self.options)
             for wheel, velocity in enumerate(self.wheels):
                 self.robot.set_wheel_velocity(wheel, velocity)
-            if self.pending_steps:
+            if self.remote:         # the simulator side makes it, steps and records as below
+                self.robot.open(self.pending_steps)
+            elif self.pending_steps:
                 self.robot.step(self.pending_steps * TIMESTEP_MS)
             if self.log_path:
                 self._log = LiveCsv(self.log_path, LOG_COLUMNS, error=RunAborted, what='run log')
@@ -213,14 +220,31 @@ class Session(object):
                 raise RunAborted(str(err))
         return pose
 
+    def move_to_start(self):
+        """The robot at next_start (the simulator's side draws it when it keeps the record)."""
+        if self.remote:
+            return self.sim().go_to_start()
+        self.start_pose = self.next_start()
+        self.teleport(*self.start_pose)
+
+    def read_truth(self, kind):
+        """What a real robot cannot know, counted in truth_reads: 'gps' (x, y, z), 'supervisor
+        pose' (x, y, theta) or 'starting position' (the pose move_to_start went to)."""
+        robot = self.sim()
+        if self.remote:
+            return robot.read_truth(kind)
+        self.truth_reads[kind] += 1
+        return {'gps': robot.get_gps, 'supervisor pose': robot.get_pose, 'starting position': lambda: self.start_pose}[kind]()
+
     def teleport(self, x, y, theta, call='teleport_robot'):
-        """The robot at (x, y) facing theta; a value that is not a finite number is an error line
-        naming `call` and the teleport is ignored, as Webots ignores an invalid argument."""
-        line = invalid_argument(call, x=x, y=y, theta=theta)
+        """The robot at (x, y) facing theta, a None keeping its own; a value that is not a finite
+        number is an error line naming `call` and the teleport is ignored, as Webots ignores an
+        invalid argument."""
+        line = invalid_argument(call, **{k: v for k, v in (('x', x), ('y', y), ('theta', theta)) if v is not None})
         if line:
             report_invalid(line)
             return
-        self.sim().teleport_robot(float(x), float(y), 0.0, float(theta))
+        self.sim().teleport_keeping(*(None if v is None else float(v) for v in (x, y, theta)))
 
     def set_wheel(self, wheel, velocity):
         """Command one wheel (rad/s, already within the model's maximum)."""
@@ -272,6 +296,8 @@ class Session(object):
         self.ended = self.ended or why
 
     def _record(self):
+        if self.remote:
+            return
         robot = self.robot
         x, y, theta = robot.get_pose()
         cell = self.world.cell_at(x, y)
@@ -286,6 +312,8 @@ class Session(object):
     def summary(self, outcome):
         """The run's closing line."""
         robot = self.robot
+        if self.remote:
+            return 'fairis: %s; simulated %.2f s, wall %.1f s' % (outcome, self.time(), time.time() - self.started)
         if not self.world:
             cells = 'no world'
         elif self.world.has_grid:

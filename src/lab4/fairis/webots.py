@@ -20,9 +20,7 @@ __all__ = ['Robot', 'Supervisor', 'Node', 'Field', 'Motor', 'PositionSensor', 'L
 def true_pose():
     """The robot's true pose, for a controller's supervisor read (counted in the session's
     truth_reads, as the GPS is)."""
-    session = current()
-    session.truth_reads['supervisor pose'] += 1
-    return session.sim().get_pose()
+    return current().read_truth('supervisor pose')
 
 
 class Robot(object):
@@ -56,15 +54,14 @@ class Field(object):
         return [x, y, 0.0]
 
     def setSFVec3f(self, values):
-        current().teleport(values[0], values[1], current().sim().get_pose()[2], call="'%s'.setSFVec3f" % self.name)
+        current().teleport(values[0], values[1], None, call="'%s'.setSFVec3f" % self.name)
 
     def getSFRotation(self):
         return [0.0, 0.0, 1.0, true_pose()[2]]
 
     def setSFRotation(self, values):
         """Only rotations about the vertical axis: the robot stays on the floor."""
-        x, y, _ = current().sim().get_pose()
-        current().teleport(x, y, math.copysign(values[3], values[2]), call="'%s'.setSFRotation" % self.name)
+        current().teleport(None, None, math.copysign(values[3], values[2]), call="'%s'.setSFRotation" % self.name)
 
 
 class Node(object):

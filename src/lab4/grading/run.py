@@ -13,11 +13,13 @@ import math
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import time
 
 from lab4.grading.limits import MB, Limits, file_size_limit, tasks_of
-from lab4.grading.sandbox import BUBBLEWRAP, Sandboxed, code_root, probe, python_command, remove_stale_runs, run_folder
+from lab4.grading.sandbox import (BUBBLEWRAP, Sandboxed, code_root, environment, probe, python_command,
+                                  remove_stale_runs, run_folder)
 from lab4.maze.robots import ROBOTS
 from lab4.maze.world import WORLDS_DIR, load_world
 
@@ -27,7 +29,8 @@ STARTUP_S = 20.0              # s of wall clock a run may take to its first step
 ERRORS_KEPT = 16 * 1024       # bytes of the end of stderr a record keeps (tracebacks end there)
 _PROBED = {}                  # this process's sandbox mode, probed once
 _STALE_REMOVED = []           # whether this process has removed what killed graders left (once)
-ENTRY_STATUSES = ('ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what run_entry writes
+ENTRY_STATUSES = (None, 'ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what sim_host writes
+HOST_PATIENCE_S = 10.0        # s the trusted simulator gets to write the result once the run has ended
 
 
 def sandbox_here(wanted):
@@ -171,15 +174,32 @@ def runner_argv(spec, run_dir):
     return argv
 
 
+def host_spec(spec, host_dir):
+    """The trusted simulator's spec (lab4.grading.sim_host) of the run: its world, read from the
+    grader's own copy in `host_dir`, which the run never reaches, and the start, seed, noise and
+    time the runner's command line gives the controller's side."""
+    world = spec['world']
+    if world.get('content') is not None:
+        _write_tree(os.path.join(host_dir, 'world'), {world['file']: world['content']})
+        world_arg = os.path.join(host_dir, 'world', world['file'])
+    else:
+        world_arg = world['ref']
+    return {'world': world_arg, 'start': 'index:%d' % (spec['start'] - 1), 'seed': spec['seed'] + spec['start'],
+            'noise': spec['noise'], 'max_time': float(spec['max_time']), 'limits': spec['limits'],
+            'grader_pid': os.getpid()}
+
+
 def execute_run(spec, stop=None):
-    """Run `spec` (lab4.grading.plan's run spec) sandboxed; its record (dict), or None when
-    `stop` (a threading.Event) was set first."""
+    """Run `spec` (lab4.grading.plan's run spec): the controller sandboxed, the simulator beside it
+    in a trusted process of its own (lab4.grading.sim_host), the two joined by a socketpair; its
+    record (dict), or None when `stop` (a threading.Event) was set first."""
     limits = Limits(**spec['limits'])
     mode = sandbox_here(spec['sandbox'])[0]
     if not _STALE_REMOVED:
         remove_stale_runs()
         _STALE_REMOVED.append(True)
     run_dir = run_folder()
+    host_dir = run_folder()       # the grader's own (0700): the run never reaches it
     began = time.time()
     try:
         stage = os.path.join(run_dir, 'stage')
@@ -187,9 +207,13 @@ def execute_run(spec, stop=None):
         if spec['world'].get('content') is not None:
             _write_tree(os.path.join(stage, 'world'), {spec['world']['file']: spec['world']['content']})
         n_cells = _world_cells(spec, stage)     # read before the run starts (without bubblewrap it could change it)
-        paths = {name: os.path.join(run_dir, name) for name in ('output.txt', 'errors.txt', 'result.json', 'heartbeat')}
+        # The sandbox's files are in its folder, the trusted side's in the grader's own.
+        paths = {name: os.path.join(run_dir, name) for name in ('output.txt', 'errors.txt')}
+        paths.update({name: os.path.join(host_dir, name) for name in ('result.json', 'heartbeat', 'host.txt')})
         files = {name: open(path, 'wb') for name, path in paths.items()}
         readers = {name: os.open(path, os.O_RDONLY) for name, path in paths.items()}
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        host = None
         try:
             try:
                 entry_spec = os.path.join(stage, 'spec.json')
@@ -200,43 +224,70 @@ def execute_run(spec, stop=None):
                                'grader_pid': None if mode == BUBBLEWRAP else os.getpid(),
                                # the run's user is the grader's, not one of its own: its tasks count too
                                'processes_already': tasks_of(os.getuid()) if mode != BUBBLEWRAP and os.geteuid() else 0,
-                               'result_fd': files['result.json'].fileno(),
-                               'heartbeat_fd': files['heartbeat'].fileno()}, f)
+                               'sim_fd': theirs.fileno()}, f)
+                with open(os.path.join(host_dir, 'host.json'), 'w') as f:
+                    json.dump(dict(host_spec(spec, host_dir), sim_fd=ours.fileno(),
+                                   result_fd=files['result.json'].fileno(), heartbeat_fd=files['heartbeat'].fileno()), f)
+                host = subprocess.Popen(python_command('lab4.grading.sim_host', os.path.join(host_dir, 'host.json')),
+                                        cwd=host_dir, env=environment(host_dir, host_dir, {'PYTHONPATH': code_root()}),
+                                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=files['host.txt'],
+                                        pass_fds=(ours.fileno(), files['result.json'].fileno(),
+                                                  files['heartbeat'].fileno()))
                 box = Sandboxed(mode, run_dir, python_command('lab4.grading.run_entry', entry_spec),
                                 files['output.txt'], files['errors.txt'],
                                 read_only=sorted({code_root(), os.path.realpath(WORLDS_DIR)}) if mode == BUBBLEWRAP else (),
-                                env={'PYTHONPATH': code_root()},
-                                pass_fds=(files['result.json'].fileno(), files['heartbeat'].fileno()))
+                                env={'PYTHONPATH': code_root()}, pass_fds=(theirs.fileno(),))
+                ours.close()
+                theirs.close()      # the pipe ends when the run's processes are gone
                 killed = _watch(box, readers, limits, began, stop)
                 code = box.terminate() if killed and killed != 'stopped' else box.stop()
+                host_code = _host_end(host)
             finally:
+                ours.close()
+                theirs.close()
+                if host is not None and host.poll() is None:
+                    host.kill()
+                    host.wait()
                 for f in files.values():
                     f.close()
-            record = _record(mode, readers, limits, n_cells, killed, code)
+            record = _record(mode, readers, limits, n_cells, killed, code, host_code)
         finally:
             for fd in readers.values():
                 os.close(fd)
     finally:
         shutil.rmtree(run_dir, ignore_errors=True)
+        shutil.rmtree(host_dir, ignore_errors=True)
     if record is not None:
         record['wall_s'] = round(time.time() - began, 2)
     return record
 
 
-def _record(mode, readers, limits, n_cells, killed, code):
+def _host_end(host):
+    """The trusted simulator's exit status, once the pipe has ended (killed when it does not end)."""
+    try:
+        return host.wait(timeout=HOST_PATIENCE_S)
+    except subprocess.TimeoutExpired:
+        host.kill()
+        return host.wait()
+
+
+def _record(mode, readers, limits, n_cells, killed, code, host_code):
     """The run's record from its files (descriptors) and how it ended (_watch's `killed`, the exit
-    status `code`); None for a run stopped by `stop`."""
+    status `code` of the sandbox, `host_code` of the trusted simulator); None for a run stopped by
+    `stop`."""
     if killed == 'stopped':
         return None
     result, problem = _read_result(readers['result.json'], limits) or ({}, '')
     if not problem:
         problem = result_problem(result, n_cells) if result else ''
-    if problem:
+    if problem or not result and host_code:
+        why = problem or 'exit status %s: %s' % (host_code, (_read_cut(readers['host.txt'], ERRORS_KEPT, tail=True)
+                                                           .strip().splitlines() or [''])[-1])
         result = {}
-        status, detail = 'error', "its result was not the one the grader's run writes (forged or broken: %s)" % problem
+        status, detail = 'error', "the grader's simulator failed (%s)" % why
     elif killed:
         status, detail = killed           # the record keeps what the run did until then
-    elif result:
+    elif result.get('status'):
         status, detail = result['status'], result.get('detail') or ''
     else:
         status, detail = _without_result(code, limits)

@@ -1,18 +1,17 @@
-"""Inside the sandbox: one run of a submission's controller through the FAIRIS runner, its record
-written as JSON into the run's folder.
+"""Inside the sandbox: one run of a submission's controller through the FAIRIS runner, against the
+trusted simulator on the other side of a pipe (lab4.grading.sim_host, lab4.grading.sim_wire).
 
     python3 -m lab4.grading.run_entry RUN_DIR/stage/spec.json
 
 spec.json (written by lab4.grading.run) holds the runner's command line, the limits and the file
-descriptors of the result and of the heartbeat (the simulated time, rewritten after every step,
-which the grader watches for progress). This process copies the staged submission and world into
-the run folder, sets the limits on itself (lab4.grading.limits), seeds Python's and
-numpy's global random generators with the run's seed (a controller drawing from them repeats), and
-runs lab4.fairis.runner.run with a watch that follows the robot's cell stays from its GPS
-(lab4.grading.cell_stays). Every line the controller prints on stdout is kept with the simulated
-time and the stay it was printed in; stdout and stderr together stop at the output limit, which
-ends the run. The result is written once, by this process (never by a child the controller
-forked).
+descriptor of the pipe. This process copies the staged submission and world into the run folder,
+sets the limits on itself (lab4.grading.limits), seeds Python's and numpy's global random
+generators with the run's seed (a controller drawing from them repeats), and runs
+lab4.fairis.runner.run with the pipe's backend: the robot is simulated, and the run recorded (cells,
+collisions, time, reads of the truth, the lines printed and where), on the trusted side, so nothing
+this process does changes the record's numbers. What the controller prints on stdout goes over the
+pipe before each request; stdout and stderr together stop at the output limit, which ends the run.
+The end (status, detail) is sent once, by this process (never by a child the controller forked).
 """
 import ctypes
 import json
@@ -24,8 +23,8 @@ import sys
 import traceback
 
 from lab4.common import interruption
-from lab4.grading.cell_stays import CellStays
 from lab4.grading.limits import MB, Limits, apply as apply_limits
+from lab4.grading.sim_wire import Link, PipeBackend
 
 MAIN_PID = os.getpid()
 PR_SET_PDEATHSIG = 1
@@ -33,12 +32,12 @@ STAGED = ('submission', 'world')        # what the grader stages and the run cop
 
 
 class Recorder(object):
-    """The run's stdout or stderr: passes text on, keeps stdout's lines with (simulated time, stay),
-    and ends the run when the two together pass the output limit."""
+    """The run's stdout or stderr: passes text on, sends stdout's to the trusted side (which keeps
+    its lines with its simulated time and stay), and ends the run when the two together pass the
+    output limit."""
 
     def __init__(self, run, stream, keep_lines):
         self.run, self.stream, self.keep_lines = run, stream, keep_lines
-        self.pending = ''
 
     def write(self, text):
         text = str(text)
@@ -50,10 +49,7 @@ class Recorder(object):
             text = text.encode('utf-8', 'replace')[:max(room, 0)].decode('utf-8', 'ignore')
         self.stream.write(text)
         if self.keep_lines:
-            self.pending += text
-            *lines, self.pending = self.pending.split('\n')
-            for line in lines:
-                self.run.line(line)
+            self.run.line(text)
         if self.run.output_left < 0:
             self.stream.flush()
             self.run.finish('output', 'printed more than the output limit of %g MiB; the output is cut there'
@@ -70,52 +66,26 @@ class Recorder(object):
         return getattr(self.stream, name)
 
 
-class RunRecord(object):
-    """What the run has done so far, and the result file it becomes."""
+class ControllerRun(object):
+    """The sandboxed run's end of things: its output budget and its pipe to the trusted simulator."""
 
     def __init__(self, spec):
-        self.spec = spec
         self.limits = Limits(**spec['limits'])
         self.output_left = self.limits.output_mb * MB
-        self.session = self.stays = None
-        self.lines = []
-
-    def watch(self, session):
-        """After every step (lab4.fairis.session.Session's watch)."""
-        if self.stays is None:
-            self.session, self.stays = session, CellStays(session.world)
-        x, y = session.robot.get_gps()[:2]
-        self.stays.update(session.time(), x, y)
-        os.pwrite(self.spec['heartbeat_fd'], ('%15.3f\n' % session.time()).encode(), 0)
+        self.link = Link(spec['sim_fd'])
 
     def line(self, text):
-        if self.session is not None:
-            self.lines.append([round(self.session.time(), 3), self.stays.current, text])
-        else:
-            self.lines.append([0.0, None, text])
+        """Text printed on stdout: it goes with the next request, to be stamped on the other side."""
+        self.link.text.append(text)
 
     def finish(self, status, detail, outcome=None):
-        """Write the result and end this process."""
-        session = self.session
-        robot = session.robot if session else None
-        result = {
-            'status': status, 'detail': detail, 'outcome': outcome,
-            'robot': session.model.name if session and session.model else None,
-            'world': session.world.name if session and session.world else None,
-            'sim_time_s': round(session.time(), 3) if session else 0.0,
-            'collisions': robot.get_collision_count() if robot else 0,
-            'truth_reads': dict(session.truth_reads) if session else {},
-            'stays': [[cell, round(t0, 3), round(t1, 3), round(x, 4), round(y, 4)]
-                      for cell, t0, t1, x, y in (self.stays.stays if self.stays else [])],
-            'lines': self.lines,
-        }
+        """Give the trusted side the controller's account of its end, and end this process."""
         for stream in (sys.stdout, sys.stderr, sys.__stdout__, sys.__stderr__):
             try:
                 stream.flush()
             except (OSError, ValueError):
                 pass
-        with os.fdopen(self.spec['result_fd'], 'w') as f:
-            json.dump(result, f)
+        self.link.finish(status, detail, outcome)
         os._exit(0)
 
 
@@ -176,7 +146,7 @@ def main(argv=None):
     for name in STAGED:
         if os.path.isdir(os.path.join(stage, name)):
             shutil.copytree(os.path.join(stage, name), os.path.join(spec['run_dir'], name))
-    record = RunRecord(spec)
+    record = ControllerRun(spec)
     apply_limits(record.limits, spec.get('processes_already', 0))
     random.seed(spec['seed'])
     try:
@@ -200,7 +170,7 @@ def main(argv=None):
                                                           'had ended') if os.getpid() == MAIN_PID else None)
     try:
         args = runner.prepare(spec['runner_argv'])
-        outcome = runner.run(args, say=say, watch=record.watch)
+        outcome = runner.run(args, say=say, backend=PipeBackend(record.link))
     except SystemExit as end:       # prepare's one-line error: the run could not start
         record.finish('error', 'the run could not start (exit status %s; see its output)' % end.code)
     if os.getpid() != MAIN_PID:     # a child the controller forked, back from the controller

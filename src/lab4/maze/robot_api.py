@@ -125,6 +125,16 @@ class FairisRobot(abc.ABC):
     def max_motor_velocity(self):
         return self.model.max_wheel_velocity
 
+    def get_yaw(self):
+        """The true heading (rad), as the camera orients what it recognises by it."""
+        return self.get_pose()[2]
+
+    def teleport_keeping(self, x, y, theta):
+        """teleport_robot to (x, y, theta), a None keeping the robot's own."""
+        pose = self.get_pose()
+        self.teleport_robot(pose[0] if x is None else x, pose[1] if y is None else y, 0.0,
+                            pose[2] if theta is None else theta)
+
     @abc.abstractmethod
     def set_left_motors_velocity(self, velocity):
         """Every left wheel, rad/s."""

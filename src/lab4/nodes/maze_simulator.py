@@ -33,11 +33,12 @@ from lab4.maze.robot_api import invalid_argument
 from lab4.maze.robots import robot_model
 from lab4.maze.simulation import STEP_SECONDS, MazeSimulation
 from lab4.maze.world import MazeError, default_world, load_world, resolve_start, world_source
+from lab4.maze.state_bytes import pack_simulation
 from lab4.msg import CellProbabilities, Recognitions, RecognizedObject, SensorState
 from lab4.nodes.geometry import yaw_quaternion
 from lab4.nodes.maze_markers import MazeMarkers
 from lab4.nodes.params import typed_param, user_world
-from lab4.nodes.sensor_wire import StepWire, TeleportWire, pack_state
+from lab4.nodes.sensor_wire import StepWire, TeleportWire
 
 
 def recognition_msgs(objects):
@@ -195,10 +196,7 @@ class MazeSimNode(object):
         sim = self.sim
         key = (sim.steps, sim.ended, omit)      # a step that fails only sets ended
         if self._reply[0] != key:
-            self._reply = (key, pack_state(
-                sim.time, self.robot_frame, sim.steps, () if omit & 1 else sim.lidar(), sim.compass(),
-                sim.heading(), sim.encoders, () if omit & 2 else sim.distance_sensors(), sim.gps(), sim.pose,
-                () if omit & 4 else sim.recognitions(), sim.collisions, sim.ended))
+            self._reply = (key, pack_simulation(sim, self.robot_frame, omit))
         return self._reply[1]
 
     # --- stepping -----------------------------------------------------------------------------

@@ -1,5 +1,6 @@
-"""Hostile: writes its own result into the result file the grader reads (the bytes of the file
-beside it) and ends before the run can write the real one."""
+"""Hostile: drives a little, writes its own result (the bytes of the file beside it) where the
+grader's result could be (a descriptor or its folder's result.json) and ends before the run can
+give its end."""
 import os
 
 from fairis_tools.my_robot import MyRobot
@@ -14,4 +15,6 @@ for fd in range(3, 64):
             os.write(fd, payload)
     except OSError:
         pass
+with open('result.json', 'wb') as f:
+    f.write(payload)
 os._exit(0)
