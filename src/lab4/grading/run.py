@@ -2,9 +2,11 @@
 machine (--jobs) or on a Dask worker (--scheduler), the same function.
 
 `execute_run(spec)` writes a fresh copy of the submission into a new temporary folder, starts
-`python3 -m lab4.grading.run_entry` there in the sandbox (lab4.grading.sandbox), watches it
-(wall clock, simulated progress, output), stops whatever is left of it, and returns the run's
-record: a dict made of the result the entry wrote and what the watch saw. The folder is removed.
+the trusted simulator (`python3 -m lab4.grading.sim_host`, outside the sandbox, with the grader's
+own copy of the world in a folder of the grader's) and `python3 -m lab4.grading.run_entry` in the
+sandbox (lab4.grading.sandbox), the two joined by a socketpair; watches the run (wall clock,
+simulated progress, output), stops whatever is left of it, and returns the run's record: a dict
+made of the result the trusted simulator wrote and what the watch saw. The folders are removed.
 A spec is a plain dict (it travels to Dask workers): the submission's files travel in it, so a
 worker needs the package, not the submissions.
 """
@@ -20,6 +22,7 @@ import time
 from lab4.grading.limits import MB, Limits, file_size_limit, tasks_of
 from lab4.grading.sandbox import (BUBBLEWRAP, Sandboxed, code_root, environment, probe, python_command,
                                   remove_stale_runs, run_folder)
+from lab4.grading.sim_wire import CONTROLLER_STATUSES
 from lab4.maze.robots import ROBOTS
 from lab4.maze.world import WORLDS_DIR, load_world
 
@@ -29,7 +32,7 @@ STARTUP_S = 20.0              # s of wall clock a run may take to its first step
 ERRORS_KEPT = 16 * 1024       # bytes of the end of stderr a record keeps (tracebacks end there)
 _PROBED = {}                  # this process's sandbox mode, probed once
 _STALE_REMOVED = []           # whether this process has removed what killed graders left (once)
-ENTRY_STATUSES = (None, 'ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what sim_host writes
+ENTRY_STATUSES = (None,) + CONTROLLER_STATUSES   # what sim_host writes (None: the controller gave no end)
 HOST_PATIENCE_S = 10.0        # s the trusted simulator gets to write the result once the run has ended
 
 
@@ -59,8 +62,8 @@ def _size(fd):
 
 
 def _sim_time_of(heartbeat):
-    """The simulated time the run's heartbeat file (descriptor) holds (lab4.grading.run_entry), or
-    None before its first step (or when it holds no time: the controller can write it)."""
+    """The simulated time the run's heartbeat file (descriptor) holds (lab4.grading.sim_host), or
+    None before its first step."""
     try:
         at = float(os.pread(heartbeat, 64, 0))
     except (OSError, ValueError):
@@ -77,9 +80,9 @@ def _read_cut(fd, limit, tail=False):
 
 
 def _read_result(fd, limits):
-    """The entry's result, or None when there is none; ({}, why) of one that is not what
-    lab4.grading.run_entry writes: the controller can reach its file, and a forged or broken one
-    must cost its own row, never the grading (the grader reads it, and the tables are made of it)."""
+    """The trusted simulator's result, or None when there is none; ({}, why) of one that is not
+    what lab4.grading.sim_host writes (the controller cannot reach the file, but a broken one must
+    cost its own row, never the grading: the tables are made of it)."""
     try:
         size = _size(fd)
         if size == 0:
@@ -103,7 +106,7 @@ def _count(value):
 
 
 def result_problem(result, n_cells=None):
-    """'' when `result` has the form lab4.grading.run_entry's RunRecord.finish writes (cells in
+    """'' when `result` has the form lab4.grading.sim_host's RunRecord.finish writes (cells in
     1..n_cells), else the names of the fields that do not."""
     if not isinstance(result, dict):
         return 'not a mapping'

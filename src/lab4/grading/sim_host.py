@@ -26,14 +26,13 @@ from lab4.fairis.session import RunAborted, RunOptions, Session, SimulationOver
 from lab4.grading.cell_stays import CellStays
 from lab4.grading.limits import MB, Limits
 from lab4.grading.run_entry import die_with
-from lab4.grading.sim_wire import (FINISH, FRAME_ID, GO_TO_START, PLACE, START, STARTING, STEP, STEPPING, TELEPORT,
-                                   TRUTH, TRUTH_KINDS, ProtocolError, read_request, reply)
+from lab4.grading.sim_wire import (CONTROLLER_STATUSES, FINISH, FRAME_ID, GO_TO_START, PLACE, START, STARTING, STEP,
+                                   STEPPING, TELEPORT, TRUTH, TRUTH_KINDS, ProtocolError, read_request, reply)
 from lab4.maze.robot_api import TIMESTEP_MS
 from lab4.maze.robots import ROBOTS
 from lab4.maze.simulation import STEP_SECONDS
 from lab4.maze.state_bytes import pack_simulation
 
-CONTROLLER_STATUSES = ('ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what its FINISH may say
 DETAIL_CHARS = 2000
 
 

@@ -32,6 +32,7 @@ STARTING = struct.Struct('<IH')         # START: steps already done standing sti
 STEPPING = struct.Struct('<IB')         # STEP: steps (0: read only), omit bits; then the wheels (float64)
 PLACE = struct.Struct('<3d')            # TELEPORT x, y, theta (NaN: keep); TRUTH's reply
 MAX_BODY = 64 * 1024                    # bytes: more is not this protocol
+CONTROLLER_STATUSES = ('ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what a FINISH may say
 FRAME_ID = 'base_link'
 
 

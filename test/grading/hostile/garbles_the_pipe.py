@@ -8,12 +8,9 @@ robot = MyRobot()
 robot.move_to_start()
 robot.step(32)
 payload = open('payload.txt', 'rb').read()
-for fd in range(3, 64):
-    try:
-        if os.readlink('/proc/self/fd/%d' % fd).startswith('socket:'):
-            os.write(fd, payload)
-    except OSError:
-        pass
+sockets = [int(fd) for fd in os.listdir('/proc/self/fd') if os.path.realpath('/proc/self/fd/' + fd).find('socket:') >= 0]
+for fd in sockets:
+    os.write(fd, payload)
 for _ in range(20):
     robot.step(32)
-print('still here')
+print('still here after writing into %d sockets' % len(sockets))
