@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lab4.grading.sim_host import Host
-from lab4.grading.sim_wire import Link, PipeRobot, read_request, reply
+from lab4.grading.sim_wire import Link, PipeRobot, Reader, read_request, reply
 from lab4.maze.robots import HAMBOT, ROSBOT
 from lab4.maze.sim_robot import SimRobot
 
@@ -24,8 +24,9 @@ class Record(object):
 
 
 def serve(host, sock):
+    reader = Reader(sock)
     while True:
-        message = read_request(sock, 1 << 20)
+        message = read_request(reader, 1 << 20)
         if message is None:
             return
         kind, text, body = message

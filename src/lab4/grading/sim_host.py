@@ -27,7 +27,7 @@ from lab4.grading.cell_stays import CellStays
 from lab4.grading.limits import MB, Limits
 from lab4.grading.run_entry import die_with
 from lab4.grading.sim_wire import (CONTROLLER_STATUSES, FINISH, FRAME_ID, GO_TO_START, PLACE, START, STARTING, STEP,
-                                   STEPPING, TELEPORT, TRUTH, TRUTH_KINDS, ProtocolError, read_request, reply)
+                                   STEPPING, TELEPORT, TRUTH, TRUTH_KINDS, ProtocolError, Reader, read_request, reply)
 from lab4.maze.robot_api import TIMESTEP_MS
 from lab4.maze.robots import ROBOTS
 from lab4.maze.simulation import STEP_SECONDS
@@ -172,10 +172,10 @@ class Host(object):
 
     def serve(self, sock):
         """Answer requests until the pipe ends; then the record (never returns)."""
-        record = self.record
+        record, reader = self.record, Reader(sock)
         while True:
             try:
-                message = read_request(sock, record.limits.output_mb * MB)
+                message = read_request(reader, record.limits.output_mb * MB)
                 if message is None:
                     record.finish(None, '')
                 kind, text, body = message

@@ -32,6 +32,7 @@ STARTING = struct.Struct('<IH')         # START: steps already done standing sti
 STEPPING = struct.Struct('<IB')         # STEP: steps (0: read only), omit bits; then the wheels (float64)
 PLACE = struct.Struct('<3d')            # TELEPORT x, y, theta (NaN: keep); TRUTH's reply
 MAX_BODY = 64 * 1024                    # bytes: more is not this protocol
+RECV_BYTES = 64 * 1024                  # bytes asked of one recv
 CONTROLLER_STATUSES = ('ok', 'error', 'exit', 'memory', 'output', 'stopped')    # what a FINISH may say
 FRAME_ID = 'base_link'
 
@@ -40,10 +41,22 @@ class ProtocolError(Exception):
     """Bytes on the pipe that are not this protocol (a controller's process wrote them)."""
 
 
-def recv_exactly(sock, n):
-    """`n` bytes from `sock`, or None at its end (the other side is gone)."""
-    data = sock.recv(n, socket.MSG_WAITALL) if n else b''
-    return data if len(data) == n else None
+class Reader(object):
+    """A socket's bytes, read in large pieces: a message mostly arrives whole, in one recv."""
+
+    def __init__(self, sock):
+        self.sock, self.buffer = sock, bytearray()
+
+    def take(self, n):
+        """The next `n` bytes, or None at the socket's end (the other side is gone)."""
+        while len(self.buffer) < n:
+            piece = self.sock.recv(max(RECV_BYTES, n - len(self.buffer)))
+            if not piece:
+                return None
+            self.buffer += piece
+        data = bytes(self.buffer[:n])
+        del self.buffer[:n]
+        return data
 
 
 def request(kind, text=b'', body=b''):
@@ -55,6 +68,7 @@ class Link(object):
 
     def __init__(self, fd):
         self.sock = socket.socket(fileno=fd)
+        self.reader = Reader(self.sock)
         self.text = []
 
     def send(self, kind, body=b''):
@@ -65,8 +79,8 @@ class Link(object):
         """Send a request; its reply's bytes, or None when the simulator side has gone."""
         try:
             self.send(kind, body)
-            head = recv_exactly(self.sock, LENGTH.size)
-            return head and recv_exactly(self.sock, LENGTH.unpack(head)[0])
+            head = self.reader.take(LENGTH.size)
+            return head and self.reader.take(LENGTH.unpack(head)[0])
         except OSError:
             return None
 
@@ -151,16 +165,16 @@ class PipeBackend(object):
         return PipeRobot(self.link, model)
 
 
-def read_request(sock, max_text):
-    """(kind, text bytes, body bytes) of the next request on `sock` (the simulator side), None at
-    its end; ProtocolError for bytes that are not a request."""
-    head = recv_exactly(sock, HEADER.size)
+def read_request(reader, max_text):
+    """(kind, text bytes, body bytes) of the next request of a Reader (the simulator side), None
+    at its end; ProtocolError for bytes that are not a request."""
+    head = reader.take(HEADER.size)
     if head is None:
         return None
     kind, n_text, n_body = HEADER.unpack(head)
     if kind not in KINDS or n_body > MAX_BODY or n_text > max_text:
         raise ProtocolError('a request of kind %d with %d bytes of text and %d of body' % (kind, n_text, n_body))
-    data = recv_exactly(sock, n_text + n_body)
+    data = reader.take(n_text + n_body)
     if data is None:
         raise ProtocolError('a %s request cut short' % KINDS[kind])
     return kind, data[:n_text], data[n_text:]
