@@ -10,7 +10,7 @@ from lab4.localization.bag_reader import read_bag
 from lab4.localization.grid import Grid, GridError
 from lab4.localization.bag_reader import OdomEvent, TagEvent
 from lab4.localization.grid_filter import GridFilter
-from lab4.localization.localizer import Residuals
+from lab4.localization.localizer import NO_CELL, Residuals
 from lab4.localization.settings import filter_arguments, load_defaults, make_grid
 from lab4.localization.tag_map import load_tags
 from lab4.localization.trajectory_score import TRUTH_COLUMNS, position_error, read_columns
@@ -505,6 +505,29 @@ def test_reseed_rejects_a_bad_pose_or_covariance(grid, pose, covariance):
     with pytest.raises(ValueError):
         f.reseed(pose, covariance)
     assert f.estimate()[1] == pytest.approx(START)
+
+
+def test_a_uniform_belief_has_no_most_likely_cell_and_its_mean_as_the_pose(grid):
+    # Global mode before its first measurement, and after global_reset(): every state of the
+    # area is as likely as any, so no cell is the most likely (NO_CELL, 0 0 0) and the pose is
+    # the uniform belief's mean, the area's centre, whatever motion is pending; the probability
+    # is each state's.
+    for reset in (False, True):
+        f = GridFilter(grid, TAGS, initial_pose='known' if reset else 'unknown',
+                       translation_step=0.06)
+        if reset:
+            f.global_reset()
+        assert f.odometry(0.5, 0.03, 0.0, 0.05) is None       # pending, no step yet
+        index, pose, probability = f.estimate()
+        assert index == NO_CELL
+        assert pose == (5.0, 4.0, 0.0)
+        assert probability == pytest.approx(1.0 / grid.size)
+        step = f.odometry(1.0, 0.1, 0.0, 0.3)                 # a motion step
+        assert step.index == NO_CELL and step.pose == (5.0, 4.0, 0.0)
+        measured = f.measurement(2.0, seen_from(START, [1, 2, 3]))
+        assert measured.prior == (5.0, 4.0, 0.0)               # scored against the mean
+        assert measured.index != NO_CELL and min(measured.index) >= 1
+        assert math.hypot(measured.pose[0] - START[0], measured.pose[1] - START[1]) < 0.5
 
 
 def test_global_reset_is_uniform_over_the_area_and_finds_the_robot_again(grid):

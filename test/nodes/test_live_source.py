@@ -171,3 +171,27 @@ def test_a_play_stopped_by_the_same_ctrl_c_is_cut_short(ros):
     ros['shutdown'] = True
     assert [type(e) for e in source.events()] == [OdomEvent]
     assert source.interrupted
+
+
+def test_what_a_long_run_keeps_is_bounded(ros, monkeypatch):
+    # An 8-hour run at 30 Hz kept every arrival, timing and odometry pose (about 200 MB): the
+    # odometry is evenly thinned to ODOMETRY_KEPT poses, the first and the latest kept, and the
+    # timings are kept as bucket counts, which do not grow with the messages.
+    monkeypatch.setattr(live_source, 'ODOMETRY_KEPT', 16)
+    source = LiveSource('/odom', '/tag_detections', 0.5)
+    n = 300
+    for seq in range(n):
+        _deliver(ros, source, '/odom', _odometry(seq, 0.1 * seq, 0.01 * seq))
+    events = _events(source, ros)
+    assert source.counts['odom'] == n
+    poses = source.odometry()
+    assert 8 <= len(poses) <= 16
+    assert poses[0, 0] == 0.0 and poses[-1, 0] == pytest.approx(0.1 * (n - 1))
+    spacing = {round(v, 6) for v in poses[1:-1, 0] - poses[:-2, 0]}
+    assert len(spacing) == 1        # evenly spaced in the run
+    held = (len(source._seconds.counts), len(source._latency.counts),
+            len(source._gaps.gaps.counts) + len(source._gaps._held))
+    assert all(h < 200 for h in held), held
+    assert len(source._seconds) == len(source._latency) == len(events) == n
+    line = source.summary()
+    assert 'processing median' in line and 'nan' not in line

@@ -41,7 +41,7 @@ import math
 import numpy as np
 
 from lab4.localization import elementwise
-from lab4.localization.elementwise import ARRAYS
+from lab4.localization.elementwise import ARRAYS, FLOATS
 
 # Field rows of Belief.fields.
 W, MX, MY, MT = 0, 1, 2, 3
@@ -356,22 +356,28 @@ class Belief(object):
 
     def probability(self, state):
         """The probability of `state` (i, j, k): the listed states' Gaussians integrated over
-        its cell and bin (axis by axis, as _shares), plus the floor's."""
-        nk = self.grid.nk
-        xp, f, index = elementwise.rows(self.fields, self.index)
-        offsets = (state[0] - index[0], state[1] - index[1],
-                   (state[2] - index[2] + nk // 2) % nk - nk // 2)
-        edges = []
-        for axis, (offset, (spacing, half)) in enumerate(zip(offsets, self._halves)):
-            spread = xp.sqrt(f[VARIANCES[axis]]) + 1e-15
-            centre = offset * spacing - f[MEAN.start + axis]
-            edges += [(centre + half) / spread, (centre - half) / spread]
-        # The six edges' CDF in one call.
-        cdf = xp.ndtrs(edges)
-        share = (cdf[0] - cdf[1]) * (cdf[2] - cdf[3]) * (cdf[4] - cdf[5])
+        its cell and bin (axis by axis: _shares; for one state the same on its floats), plus the
+        floor's."""
         i0, i1, j0, j1 = self.window
         floor = self.floor if i0 <= state[0] < i1 and j0 <= state[1] < j1 else 0.0
-        return float(xp.dot(share, f[W])) + floor
+        nk = self.grid.nk
+        if self.size != 1:
+            # Every state's offset from `state` in whole cells and bins, the bins' the nearer way
+            # round; the three axes' shares in one _shares call.
+            offsets = np.array(state)[:, None] - self.index
+            offsets[2] = (offsets[2] + nk // 2) % nk - nk // 2
+            share = self._shares(offsets[:, None, :], 3)[:, 0]
+            return float(np.dot(share[0] * share[1] * share[2], self.fields[W])) + floor
+        f = self.fields[:, 0].tolist()
+        i, j, k = self.index[:, 0].tolist()
+        offsets = (state[0] - i, state[1] - j, (state[2] - k + nk // 2) % nk - nk // 2)
+        edges = []
+        for axis, (offset, (spacing, half)) in enumerate(zip(offsets, self._halves)):
+            spread = math.sqrt(f[VARIANCES[axis]]) + 1e-15
+            centre = offset * spacing - f[MEAN.start + axis]
+            edges += [(centre + half) / spread, (centre - half) / spread]
+        cdf = FLOATS.ndtrs(edges)
+        return (cdf[0] - cdf[1]) * (cdf[2] - cdf[3]) * (cdf[4] - cdf[5]) * f[W] + floor
 
     def floor_states(self, i, j, k):
         """(index (3, m), fields (10, m)) of the floor's states (i, j, k) (arrays) as listed

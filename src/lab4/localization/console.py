@@ -6,7 +6,10 @@ Step line (space separated, fixed order):
 
 KIND is `motion` or `measurement`, STAMP the bag header stamp (s), I J K the most likely cell
 (1-based), X Y (m) and HEADING_DEG (degrees, -180..180) the metric pose of the estimate, and
-PROBABILITY the probability of that cell. Every other line of the node (start, progress,
+PROBABILITY the probability of that cell. A uniform belief (global mode before its first
+measurement, after global_localization) has no most likely cell: I J K are then `0 0 0`
+(localizer.NO_CELL), X Y HEADING_DEG its mean (the area's centre, heading 0: a uniform heading
+has none) and PROBABILITY each state's (1 / the grid's states). Every other line of the node (start, progress,
 warnings, the summary) starts with '#', and `error:` lines go to stderr; under roslaunch its own
 lines share stdout, so `grep -E '^(motion|measurement) '` is the series.
 """

@@ -308,15 +308,15 @@ class GridFilter(Localizer):
 
     def _belief_estimate(self):
         """(the printed state's pose, the estimate at the anchor, the printed state's
-        probability)."""
+        probability); for the floor alone (a uniform belief: no most likely state) (None, its
+        mean pose, a state's probability)."""
         b, s = self.state, self.states
-        n = b.argmax()
-        if n is None:
-            # The floor alone (global mode before its first measurement): its first state.
-            i0, _, j0, _ = b.window
-            centre = (float(s.xs[i0]), float(s.ys[j0]), b.heading_offset)
-            return centre, centre, b.floor
-        best = b.index[:, n].tolist()
+        if b.size == 1:
+            best = b.index[:, 0].tolist()
+        elif b.size:
+            best = b.index[:, b.argmax()].tolist()
+        else:
+            return None, self._uniform_mean(), b.floor
         i, j, k = best
         if self.estimate_mode == 'cell':
             centre = (float(s.xs[i]), float(s.ys[j]), k * s.bin_width + b.heading_offset)
@@ -340,6 +340,14 @@ class GridFilter(Localizer):
                  min(max(int(math.floor((mean[1] - s.y_min) / s.cell)), 0), s.ny - 1),
                  int(round((mean[2] - b.heading_offset) / s.bin_width)) % s.nk]
         return mean, mean, b.probability(state)
+
+    def _uniform_mean(self):
+        """The mean pose of the floor alone, uniform over its window and every heading: the
+        window's centre, heading 0 (a uniform heading has no mean; covariance() gives its
+        variance, a full turn's)."""
+        i0, i1, j0, j1 = self.state.window
+        s = self.states
+        return (s.x_min + 0.5 * (i0 + i1) * s.cell, s.y_min + 0.5 * (j0 + j1) * s.cell, 0.0)
 
     def covariance(self):
         """The 3 x 3 covariance of the estimate's pose now (x, y, heading): the belief's listed

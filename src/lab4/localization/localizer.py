@@ -18,7 +18,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from lab4.common.pose2d import between, compose, wrap
+from lab4.common.pose2d import between, compose
 from lab4.localization.bag_reader import OdomEvent
 from lab4.localization.grid import GridError
 from lab4.localization.measurement_model import reprojection_residuals, to_frame
@@ -27,6 +27,9 @@ from lab4.localization.measurement_model import reprojection_residuals, to_frame
 # degrees as the command lines take it.
 START = (1.65, 0.15, math.radians(90.0))
 START_DEG = (START[0], START[1], math.degrees(START[2]))
+TURN = 2.0 * math.pi
+# The index estimate() gives when the belief has no most likely cell (cells are 1-based).
+NO_CELL = (0, 0, 0)
 
 # kind: 'motion' or 'measurement'; stamp: s; index: 1-based (i, j, k) of the most likely cell;
 # pose: (x, y, theta) world estimate; probability: of the most likely cell; odom: (x, y, yaw) as
@@ -81,12 +84,13 @@ class Localizer(object):
         self.odom = (x, y, yaw)
         ax, ay, ayaw = self.anchor
         # Most messages move the belief by too little: the distance is the same in either frame
-        # and the turn a difference of yaws, so only a message near a step pays for `pending`
-        # (the margin keeps the exact test's rounding out of it).
+        # and the turn a difference of yaws (wrap()'s, written out: this runs for every
+        # message), so only a message near a step pays for `pending` (the margin keeps the
+        # exact test's rounding out of it).
         if (math.hypot(x - ax, y - ay) < self._near_step
-                and abs(wrap(yaw - ayaw)) < self._near_turn):
+                and abs((yaw - ayaw + math.pi) % TURN - math.pi) < self._near_turn):
             return None
-        dx, dy, dtheta = self.pending
+        dx, dy, dtheta = between(self.anchor, self.odom)
         distance = math.hypot(dx, dy)
         if not (distance >= self.translation_step or abs(dtheta) >= self.rotation_step):
             return None
@@ -107,9 +111,10 @@ class Localizer(object):
             if not known:
                 self.counts['no_known_tag'] += 1
                 return None
-            prior = self.estimate()[1]
+            pending = self.pending
+            prior = self._world_pose(pending)
             self.counts['detections'] += len(known)
-            updated = self._update(stamp, to_frame(self.pending, known))
+            updated = self._update(stamp, to_frame(pending, known))
             if updated:
                 self._local = None
                 self.counts['measurement'] += 1
@@ -119,10 +124,11 @@ class Localizer(object):
 
     def _known(self, stamp, detections):
         """The detections of mapped tags; the others are counted and each new id warned once."""
-        known = [d for d in detections if d[0] in self.tags]
+        tags = self.tags
+        known = [d for d in detections if d[0] in tags]
         if len(known) < len(detections):
             self.counts['unknown_tags'] += len(detections) - len(known)
-            new = sorted({d[0] for d in detections if d[0] not in self.tags} - self.unknown_ids)
+            new = sorted({d[0] for d in detections if d[0] not in tags} - self.unknown_ids)
             if new:
                 self.warn('%.3f: tag id(s) %s not in the map: their detections are skipped and '
                           'counted' % (stamp, ', '.join(map(str, new))))
@@ -137,14 +143,16 @@ class Localizer(object):
 
     def feed(self, event):
         """Take one event (OdomEvent / TagEvent); return its Step, or None."""
-        if isinstance(event, OdomEvent):
-            return self.odometry(event.stamp, event.x, event.y, event.yaw)
+        if type(event) is OdomEvent:
+            return self.odometry(*event)
         return self.measurement(event.stamp, event.tags)
 
     def run(self, events):
         """Feed bag events (OdomEvent / TagEvent) in order; yield every Step."""
+        # feed() written out, with the bound methods looked up once: this runs for every event.
+        odometry, measurement = self.odometry, self.measurement
         for event in events:
-            step = self.feed(event)
+            step = odometry(*event) if type(event) is OdomEvent else measurement(*event)
             if step is not None:
                 yield step
 
@@ -152,10 +160,14 @@ class Localizer(object):
         """(1-based index of the most likely cell, world pose estimate, its probability), now.
 
         The index is the reported grid's, clipped to it: an estimate outside the grid prints
-        the nearest edge cell."""
+        the nearest edge cell. A belief with no most likely cell (the grid filter's uniform
+        one: global mode before its first measurement, after global_localization) gives the
+        index NO_CELL and its mean pose, which the pending motion does not move."""
         if self._local is None:
             self._local = self._belief_estimate()
         centre, local, probability = self._local
+        if centre is None:
+            return NO_CELL, local, probability
         pending = self.pending
         g = self.grid
         x, y, theta = compose(centre, pending)
@@ -163,8 +175,18 @@ class Localizer(object):
         index = (min(max(int(math.floor((x - g.x_min) / g.cell)), 0), g.nx - 1) + 1,
                  min(max(int(math.floor((y - g.y_min) / g.cell)), 0), g.ny - 1) + 1,
                  int(round(theta / g.bin_width)) % g.nk + 1)
+        return index, self._world_pose(pending), probability
+
+    def _world_pose(self, pending):
+        """The world pose estimate now (estimate()'s pose), `pending` the motion not yet
+        applied."""
+        if self._local is None:
+            self._local = self._belief_estimate()
+        centre, local, _ = self._local
+        if centre is None:
+            return local
         x, y, theta = compose(local, pending)
-        return index, (x, y, math.atan2(math.sin(theta), math.cos(theta))), probability
+        return x, y, math.atan2(math.sin(theta), math.cos(theta))
 
     def _step(self, kind, stamp, detections, prior=None):
         self.counts['steps'] += 1

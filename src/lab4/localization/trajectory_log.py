@@ -1,7 +1,8 @@
 """The trajectory CSV of a localization run, written as the run goes.
 
 Header `stamp,i,j,k,x,y,theta,probability`: header stamp (s), the most likely cell (1-based),
-the metric pose of the estimate (m, m, rad) and the probability of that cell. Every row is flushed
+the metric pose of the estimate (m, m, rad) and the probability of that cell; a uniform belief's
+row has the cell 0, 0, 0 and its mean (lab4.localization.console). Every row is flushed
 when written, so a run stopped by Ctrl-C or a crash leaves a valid file of every step so far.
 """
 from lab4.common.live_csv import LiveCsv

@@ -20,17 +20,20 @@ stamp order, as the bag reader sorts them; a message moves that watermark SETTLE
 time after its arrival, so that one topic's thread running late under load (at a 30x play,
 0.5 s of the bag is 17 ms) does not put its messages out of order. How deep the inbox and the
 buffer got, how many events came late, how long each message took and the gaps between
-arrivals are in summary().
+arrivals are in summary(). What the run keeps of them, and of the odometry for the end-of-run
+plot, is bounded (lab4.common.bounded_record: their distributions as bucket counts, the
+odometry evenly thinned), whatever the run's length: keeping every one cost about 200 MB after
+8 hours at 30 Hz.
 """
 import threading
 import time
 from collections import deque
 
-import numpy as np
 import rospy
 from genpy import DeserializationError
 from nav_msgs.msg import Odometry
 
+from lab4.common.bounded_record import CAPACITY, Quantiles, SortedGaps, Thinned
 from lab4.localization import apriltag_msg
 from lab4.localization.bag_reader import new_counts, odom_event, tag_event
 from lab4.localization.trajectory_score import odometry_poses
@@ -48,14 +51,14 @@ SETTLE = 0.05
 # apart than its 0.5 s of bag time.
 QUIET = 0.2
 DEFAULT_FRAMES = ('odom', 'base_footprint')
+# The most odometry poses kept for the end-of-run plot (evenly thinned beyond: the plot reads
+# them at the steps' stamps): a few MB.
+ODOMETRY_KEPT = CAPACITY
 
 
-def _percentiles(values, scale=1.0):
-    """(median, p99) of `values` x `scale`, or NaNs when there are none."""
-    if not len(values):
-        return float('nan'), float('nan')
-    values = np.asarray(values) * scale
-    return float(np.median(values)), float(np.percentile(values, 99))
+def _percentiles(quantiles, low, high, scale=1e3):
+    """The `low` and `high` percentiles of `quantiles` (a Quantiles) x `scale` (ms)."""
+    return quantiles.percentile(low) * scale, quantiles.percentile(high) * scale
 
 
 class LiveSource(object):
@@ -81,16 +84,17 @@ class LiveSource(object):
         self._seen_frames = ('', '')
         self._warned = set()
         self._last_seq = {}
-        self._odometry = []
+        self._odometry = Thinned(ODOMETRY_KEPT)
         self._inbox = deque()
         self._wake = threading.Event()
         self._last_arrival = 0.0
         self._last_wall = 0.0
         self._most_waiting = 0
-        # Per message: arrival (perf_counter) and the processing seconds; per event: latency.
-        self._arrivals = []
-        self._seconds = []
-        self._latency = []
+        # Per message: the gaps between arrivals (perf_counter) and the processing seconds; per
+        # event: latency; each kept as its distribution.
+        self._gaps = SortedGaps()
+        self._seconds = Quantiles()
+        self._latency = Quantiles()
         self._array_class = apriltag_msg.detection_array_class()[0]
         # tcp_nodelay: Nagle's algorithm would hold small messages back for tens of ms.
         rospy.Subscriber(odom_topic, Odometry, self._arrive, ODOM, tcp_nodelay=True)
@@ -130,8 +134,8 @@ class LiveSource(object):
                 started = time.perf_counter()
                 yield event
                 done = time.perf_counter()
-                self._seconds.append(decoding + done - started)
-                self._latency.append(done - arrival)
+                self._seconds.add(decoding + done - started)
+                self._latency.add(done - arrival)
             if finishing and not self._inbox and not len(self.buffer):
                 return
             if not ready:
@@ -160,10 +164,10 @@ class LiveSource(object):
             kind, msg, arrival = self._inbox.popleft()
             started = time.perf_counter()
             event = self._odometry_event(msg) if kind == ODOM else self._tag_event(msg)
-            self._arrivals.append(arrival)
+            self._gaps.add(arrival)
             decoding = time.perf_counter() - started
             if event is None:
-                self._seconds.append(decoding)
+                self._seconds.add(decoding)
             else:
                 self.buffer.push(event.stamp, (event, arrival, decoding), arrival)
 
@@ -181,7 +185,7 @@ class LiveSource(object):
         self._last_seq[caller] = msg.header.seq
         event = odom_event(msg, self.counts)
         if event is not None:
-            self._odometry.append(event)
+            self._odometry.add(event)
         return event
 
     def _tag_event(self, msg):
@@ -211,18 +215,17 @@ class LiveSource(object):
             self.warn(message)
 
     def odometry(self):
-        """The odometry poses of the run (trajectory_score.odometry_poses) for its plot."""
-        return odometry_poses(self._odometry)
+        """The odometry poses of the run (trajectory_score.odometry_poses) for its plot, evenly
+        thinned to at most ODOMETRY_KEPT (the first and the latest kept)."""
+        return odometry_poses(self._odometry.items())
 
     def summary(self):
         """One '#' line: what arrived, what was skipped or late, how deep the queues got, the
         processing time per message next to the gaps between arrivals, and the latency."""
         c = self.counts
-        processing = _percentiles(self._seconds, 1e3)
-        gaps = np.diff(np.sort(self._arrivals))
-        gap = (float(np.median(gaps)) * 1e3, float(np.percentile(gaps, 1)) * 1e3) if len(
-            gaps) else (float('nan'),) * 2
-        latency = _percentiles(self._latency, 1e3)
+        processing = _percentiles(self._seconds, 50, 99)
+        gap = _percentiles(self._gaps.finished(), 50, 1)
+        latency = _percentiles(self._latency, 50, 99)
         values = ((c['odom'], self.odom_topic, self.seq_gaps, c['tag_arrays'], self.tag_topic,
                    c['empty_tag_arrays'], self.skipped['foreign'], self.skipped['malformed'],
                    self.buffer.late, self.delay, self.buffer.most_held, self._most_waiting)
