@@ -120,7 +120,7 @@ def test_a_publisher_of_another_definition_is_skipped_counted_and_named_once(ros
     _deliver(ros, source, '/tag_detections', _tags(0.5, buff=b'\x01\x00'))
     _deliver(ros, source, '/odom', _odometry(0, 0.0, 0.0))
     assert [type(e) for e in _events(source, ros)] == [OdomEvent]
-    assert source.skipped == dict(foreign=3, malformed=1)
+    assert source.skipped == dict(foreign=3, malformed=1, overflow=0)
     assert len(warnings) == 2
     assert warnings[0].startswith('/tag_detections from /detector is apriltag_ros/'
                                   'AprilTagDetectionArray (md5 2b6c03434883a5c9897c13b5594dbd91),'
@@ -195,3 +195,35 @@ def test_what_a_long_run_keeps_is_bounded(ros, monkeypatch):
     assert len(source._seconds) == len(source._latency) == len(events) == n
     line = source.summary()
     assert 'processing median' in line and 'nan' not in line
+
+
+def test_a_filter_that_falls_behind_drops_the_oldest_messages_counted_and_warned(ros,
+                                                                                  monkeypatch):
+    # The inbox holds at most MOST_WAITING messages: 25 arrive before the loop takes any (a
+    # filter far behind), the 20 oldest are dropped, each counted (and still received, so a
+    # player's end is seen); one warning for them (the 1st and 10th drop were passed), the next
+    # at the 100th, not one per drop.
+    monkeypatch.setattr(live_source, 'MOST_WAITING', 5)
+    warnings = []
+    source = LiveSource('/odom', '/tag_detections', 0.5, warn=warnings.append)
+    for seq in range(25):
+        _deliver(ros, source, '/odom', _odometry(seq, 0.1 * seq, 0.01 * seq))
+    assert len(source._inbox) == 5
+    events = _events(source, ros)
+    assert [round(e.stamp, 3) for e in events] == [2.0, 2.1, 2.2, 2.3, 2.4]
+    assert source.skipped['overflow'] == 20 and source.received() == 25
+    assert len(warnings) == 1 and '20 dropped so far' in warnings[0]
+    for seq in range(25, 30):
+        _deliver(ros, source, '/odom', _odometry(seq, 0.1 * seq, 0.01 * seq))
+    assert len(_events(source, ros)) == 5 and len(warnings) == 1   # nothing more dropped
+    assert '(20 dropped)' in source.summary()
+    for seq in range(30, 120):
+        _deliver(ros, source, '/odom', _odometry(seq, 0.1 * seq, 0.01 * seq))
+    assert len(_events(source, ros)) == 5 and source.skipped['overflow'] == 105
+    assert len(warnings) == 2 and '105 dropped so far' in warnings[1]
+    # Keeping up again: the messages come one by one and none is dropped.
+    source = LiveSource('/odom', '/tag_detections', 0.5, warn=warnings.append)
+    for seq in range(12):
+        _deliver(ros, source, '/odom', _odometry(seq, 0.1 * seq, 0.0))
+        source._take()
+    assert source.skipped['overflow'] == 0 and len(warnings) == 2

@@ -9,10 +9,13 @@ AprilTagDetectionArray, 93c0a301ed9e6633dc34b8117d49ebd4) is decoded with the cl
 that definition, whatever its package is called (apriltags_ros, apriltag_ros, apriltags2_ros); a
 publisher of another definition is named in one warning and its messages counted as skipped.
 
-Queues. The callbacks only stamp each message with its arrival and append it to the inbox (a
-deque, unbounded): rospy's own queue is then never more than one socket read, so its
-queue_size stays None (a bound there would drop messages without a word when the filter
-falls behind, and a dropped detection changes the series). The loop's thread decodes the inbox
+Queues. The callbacks only stamp each message with its arrival and append it to the inbox:
+rospy's own queue is then never more than one socket read, so its queue_size stays None (a
+bound there would drop messages without a word when the filter falls behind, and a dropped
+detection changes the series). The inbox holds at most MOST_WAITING messages: a filter that
+falls behind for good (a slow machine, a fine grid in global mode) would otherwise grow it until
+the memory runs out. Beyond that the oldest waiting message is dropped, counted (`skipped`
+'overflow', in summary()) and warned of at the 1st, 10th, 100th... drop. The loop's thread decodes the inbox
 into the reorder buffer (lab4.nodes.reorder_buffer), which holds each event until a message
 stamped `reorder_delay` later has arrived, or until none has arrived for `reorder_delay` of ROS
 time (the stream paused or ended; /clock under /use_sim_time); the events come out in header
@@ -51,6 +54,9 @@ SETTLE = 0.05
 # apart than its 0.5 s of bag time.
 QUIET = 0.2
 DEFAULT_FRAMES = ('odom', 'base_footprint')
+# The most messages the inbox holds (see Queues above): over 5 minutes of lab4.bag's 34 messages a
+# second, some 20 MB of messages.
+MOST_WAITING = 10000
 # The most odometry poses kept for the end-of-run plot (evenly thinned beyond: the plot reads
 # them at the steps' stamps): a few MB.
 ODOMETRY_KEPT = CAPACITY
@@ -78,7 +84,10 @@ class LiveSource(object):
         self.warn = warn or (lambda message: None)
         self.player = player
         self.counts = new_counts()
-        self.skipped = dict(foreign=0, malformed=0)
+        self.skipped = dict(foreign=0, malformed=0, overflow=0)
+        self._dropping = threading.Lock()
+        # The drop count at which the next warning comes: 1, 10, 100...
+        self._next_warning = 1
         self.seq_gaps = 0
         self.interrupted = False
         self._seen_frames = ('', '')
@@ -101,7 +110,16 @@ class LiveSource(object):
         rospy.Subscriber(tag_topic, rospy.AnyMsg, self._arrive, TAGS, tcp_nodelay=True)
 
     def _arrive(self, msg, kind):
-        """rospy's threads: stamp and queue, nothing else."""
+        """rospy's threads: stamp and queue, nothing else (but the oldest waiting message
+        dropped and counted when the inbox is full)."""
+        if len(self._inbox) >= MOST_WAITING:
+            with self._dropping:
+                try:
+                    self._inbox.popleft()
+                    self.skipped['overflow'] += 1
+                except IndexError:
+                    # The loop emptied it meanwhile.
+                    pass
         self._inbox.append((kind, msg, time.perf_counter()))
         self._last_arrival = rospy.get_time()
         self._last_wall = time.perf_counter()
@@ -158,8 +176,16 @@ class LiveSource(object):
                 and time.perf_counter() - self._last_wall >= QUIET)
 
     def _take(self):
-        """Decode what waits in the inbox into the reorder buffer."""
+        """Decode what waits in the inbox into the reorder buffer (and warn of the messages
+        dropped from it, at the 1st, 10th, 100th... since the start)."""
         self._most_waiting = max(self._most_waiting, len(self._inbox))
+        dropped = self.skipped['overflow']
+        if dropped >= self._next_warning:
+            while self._next_warning <= dropped:
+                self._next_warning *= 10
+            self.warn('the filter falls behind the messages: %d dropped so far, the oldest of '
+                      'the %d waiting each time (the series then differs from a bag run of the '
+                      'same messages)' % (dropped, MOST_WAITING))
         while self._inbox:
             kind, msg, arrival = self._inbox.popleft()
             started = time.perf_counter()
@@ -228,10 +254,11 @@ class LiveSource(object):
         latency = _percentiles(self._latency, 50, 99)
         values = ((c['odom'], self.odom_topic, self.seq_gaps, c['tag_arrays'], self.tag_topic,
                    c['empty_tag_arrays'], self.skipped['foreign'], self.skipped['malformed'],
-                   self.buffer.late, self.delay, self.buffer.most_held, self._most_waiting)
+                   self.buffer.late, self.delay, self.buffer.most_held, self._most_waiting,
+                   self.skipped['overflow'])
                   + processing + gap + latency)
         return ('# live: received %d %s messages (%d seq gaps) and %d %s arrays (%d empty, %d '
                 'of another type, %d malformed); %d events late for the %.2f s reorder buffer, '
-                'at most %d held and %d waiting; processing median %.2f ms p99 %.2f ms per '
-                'message, gaps between messages median %.1f ms p1 %.2f ms; arrival to processed '
-                'median %.0f ms p99 %.0f ms' % values)
+                'at most %d held and %d waiting (%d dropped); processing median %.2f ms p99 '
+                '%.2f ms per message, gaps between messages median %.1f ms p1 %.2f ms; arrival '
+                'to processed median %.0f ms p99 %.0f ms' % values)
