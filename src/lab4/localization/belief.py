@@ -40,8 +40,7 @@ import math
 
 import numpy as np
 
-from lab4.localization import elementwise
-from lab4.localization.elementwise import ARRAYS, FLOATS
+from lab4.localization.elementwise import ARRAYS, SMALL, SQRT_HALF
 
 # Field rows of Belief.fields.
 W, MX, MY, MT = 0, 1, 2, 3
@@ -85,6 +84,9 @@ class Belief(object):
         self._bound_values = self._bounds[:, 0].tolist()
         # Cell, cell, bin (3, 1, 1), and their inverse squares: variances in cells^2 and bins^2.
         self._spacing = np.array([grid.cell, grid.cell, grid.bin_width])[:, None, None]
+        self._per_spacing = 1.0 / self._spacing[:, 0]
+        # The grid's cells along x and y, (2, 1).
+        self._extent = np.array([[grid.nx], [grid.ny]])
         # The upper and lower edge of a cell (bin) from its centre, (2, 3, 1, 1).
         self._edges = np.stack([0.5 * self._spacing, -0.5 * self._spacing])
         # The same as floats, per axis: the spacing and half of it.
@@ -213,10 +215,11 @@ class Belief(object):
         a step either side, along the direction in which the other coordinates follow that one
         (the covariance's column), each 2/3 steps^2 narrower there: the parts' weights and
         moments add up exactly to the state's. True if any state was split."""
-        if self.size == 1:
-            # One state (most steps): the same test on its floats, without numpy's cost per call.
-            if not any(v * r > SPLIT for v, r in zip(self.fields[VARIANCES, 0].tolist(),
-                                                     self._per_square_values)):
+        if self.size <= SMALL:
+            # Few states (most steps): the same test on their floats, without numpy's cost per
+            # call.
+            if not any(v * r > SPLIT for row, r in zip(self.fields[VARIANCES].tolist(),
+                                                       self._per_square_values) for v in row):
                 return False
         cov = self.fields[COVARIANCE]
         ratio = cov[DIAGONAL] * self._per_square
@@ -259,21 +262,42 @@ class Belief(object):
         g = self.grid
         f = self.fields
         if self.size == 1:
-            # One state: the same test on its floats.
-            if all(abs(v) <= b for v, b in zip(f[MEAN, 0].tolist(), self._bound_values)):
-                return
-        elif not (np.abs(f[MEAN]) > self._bounds).any():
+            # One state: the same on its floats (a merge has nothing to join).
+            self._refile_one()
             return
-        cells = np.rint(f[MX:MY + 1] * (1.0 / g.cell))
-        turns = f[MT] * (1.0 / g.bin_width)
-        bins = np.rint(turns) * (np.abs(turns) > REBIN)
-        f[MX:MY + 1] -= cells * g.cell
-        f[MT] -= bins * g.bin_width
+        if not (np.abs(f[MEAN]) > self._bounds).any():
+            return
+        # Whole cells and bins to move by (the bins' only beyond REBIN), in one array.
+        scaled = f[MEAN] * self._per_spacing
+        steps = np.rint(scaled)
+        steps[2] *= np.abs(scaled[2]) > REBIN
+        f[MEAN] -= steps * self._spacing[:, 0]
         index = self.index
-        index[:2] += cells.astype(np.int64)
-        index[2] = (index[2] + bins.astype(np.int64)) % g.nk
-        self.keep((index[0] >= 0) & (index[0] < g.nx) & (index[1] >= 0) & (index[1] < g.ny))
+        index += steps.astype(np.int64)
+        index[2] %= g.nk
+        outside = (index[:2] < 0) | (index[:2] >= self._extent)
+        if outside.any():
+            self.keep(~outside.any(axis=0))
         self.merge()
+
+    def _refile_one(self):
+        """refile() of a belief of one state, on its floats (np.rint and round both halve to
+        even)."""
+        g = self.grid
+        mean = self.fields[MEAN, 0].tolist()
+        if all(abs(v) <= b for v, b in zip(mean, self._bound_values)):
+            return
+        mx, my, mt = mean
+        ci, cj = round(mx * (1.0 / g.cell)), round(my * (1.0 / g.cell))
+        turns = mt * (1.0 / g.bin_width)
+        bins = round(turns) if abs(turns) > REBIN else 0
+        i, j, k = self.index[:, 0].tolist()
+        i, j = i + ci, j + cj
+        if not (0 <= i < g.nx and 0 <= j < g.ny):
+            self.keep(np.zeros(1, dtype=bool))
+            return
+        self.fields[MEAN, 0] = (mx - ci * g.cell, my - cj * g.cell, mt - bins * g.bin_width)
+        self.index[:, 0] = (i, j, (k + bins) % g.nk)
 
     def merge(self):
         """One state per cell and bin: states filed under the same one are joined, probabilities
@@ -284,7 +308,11 @@ class Belief(object):
             return
         g = self.grid
         i, j, k = self.index
-        which, last = self._slots((i * g.ny + j) * g.nk + k)
+        key = (i * g.ny + j) * g.nk + k
+        if n <= SMALL and len(set(key.tolist())) == n:
+            # Nothing shares a state (the set costs less than the table's few calls).
+            return
+        which, last = self._slots(key)
         m = int(last.sum())
         if m == n:
             return
@@ -356,28 +384,34 @@ class Belief(object):
 
     def probability(self, state):
         """The probability of `state` (i, j, k): the listed states' Gaussians integrated over
-        its cell and bin (axis by axis: _shares; for one state the same on its floats), plus the
-        floor's."""
+        its cell and bin (axis by axis: _shares; up to SMALL states the same on their floats,
+        state by state), plus the floor's."""
         i0, i1, j0, j1 = self.window
         floor = self.floor if i0 <= state[0] < i1 and j0 <= state[1] < j1 else 0.0
         nk = self.grid.nk
-        if self.size != 1:
+        if self.size > SMALL:
             # Every state's offset from `state` in whole cells and bins, the bins' the nearer way
             # round; the three axes' shares in one _shares call.
             offsets = np.array(state)[:, None] - self.index
             offsets[2] = (offsets[2] + nk // 2) % nk - nk // 2
             share = self._shares(offsets[:, None, :], 3)[:, 0]
             return float(np.dot(share[0] * share[1] * share[2], self.fields[W])) + floor
-        f = self.fields[:, 0].tolist()
-        i, j, k = self.index[:, 0].tolist()
-        offsets = (state[0] - i, state[1] - j, (state[2] - k + nk // 2) % nk - nk // 2)
-        edges = []
-        for axis, (offset, (spacing, half)) in enumerate(zip(offsets, self._halves)):
-            spread = math.sqrt(f[VARIANCES[axis]]) + 1e-15
-            centre = offset * spacing - f[MEAN.start + axis]
-            edges += [(centre + half) / spread, (centre - half) / spread]
-        cdf = FLOATS.ndtrs(edges)
-        return (cdf[0] - cdf[1]) * (cdf[2] - cdf[3]) * (cdf[4] - cdf[5]) * f[W] + floor
+        total = floor
+        si, sj, sk = state
+        (xc, xh), _, (tc, th) = self._halves
+        erfc = math.erfc
+        for f, (i, j, k) in zip(self.fields.T.tolist(), self.index.T.tolist()):
+            _, mx, my, mt, xx, _, _, yy, _, tt = f
+            share = f[W]
+            for offset, spacing, half, mean, variance in (
+                    (si - i, xc, xh, mx, xx), (sj - j, xc, xh, my, yy),
+                    ((sk - k + nk // 2) % nk - nk // 2, tc, th, mt, tt)):
+                spread = math.sqrt(variance) + 1e-15
+                centre = offset * spacing - mean
+                share *= 0.5 * (erfc(-(centre + half) / spread * SQRT_HALF)
+                                - erfc(-(centre - half) / spread * SQRT_HALF))
+            total += share
+        return total
 
     def floor_states(self, i, j, k):
         """(index (3, m), fields (10, m)) of the floor's states (i, j, k) (arrays) as listed

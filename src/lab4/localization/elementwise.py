@@ -12,6 +12,11 @@ import numpy as np
 
 
 SQRT_HALF = math.sqrt(0.5)
+# Up to this many states, the grid filter runs its formulas state by state on floats (each
+# state's a few microseconds), beyond it on the arrays (tens of numpy calls a formula, about a
+# microsecond each, whatever the number of states): on lab4.bag the belief holds at most 8
+# states in 95 % of the steps.
+SMALL = 8
 
 
 class Arrays(object):

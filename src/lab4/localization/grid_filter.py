@@ -47,8 +47,8 @@ import math
 import numpy as np
 
 from lab4.common.memory_limit import require_memory
-from lab4.localization import elementwise
 from lab4.localization.belief import MT, MX, MY, W, Belief
+from lab4.localization.elementwise import SMALL
 from lab4.localization.localizer import START, Localizer
 from lab4.localization.measurement_model import MeasurementModel
 from lab4.localization.motion_model import MotionModel
@@ -311,35 +311,58 @@ class GridFilter(Localizer):
         probability); for the floor alone (a uniform belief: no most likely state) (None, its
         mean pose, a state's probability)."""
         b, s = self.state, self.states
-        if b.size == 1:
-            best = b.index[:, 0].tolist()
-        elif b.size:
-            best = b.index[:, b.argmax()].tolist()
-        else:
+        if not b.size:
             return None, self._uniform_mean(), b.floor
-        i, j, k = best
         if self.estimate_mode == 'cell':
+            i, j, k = best = b.index[:, b.argmax()].tolist()
             centre = (float(s.xs[i]), float(s.ys[j]), k * s.bin_width + b.heading_offset)
             return centre, centre, b.probability(best)
         # Probability-weighted mean pose of the listed states in the window around the most
-        # likely one.
-        near = b.near(best, self.window_cells, self.window_bins)
-        xp, f, index = elementwise.rows(*((b.fields, b.index) if near is None
-                                          else (b.fields[:, near], b.index[:, near])))
-        p = f[W]
-        total = float(xp.total(p))
-        theta = index[2] * s.bin_width + f[MT]
-        xs, ys = ((s.xs[index[0]], s.ys[index[1]]) if xp is elementwise.ARRAYS
-                  else (float(s.xs[index[0]]), float(s.ys[index[1]])))
-        mean = ((float(xp.dot(xs, p)) + xp.dot(f[MX], p)) / total,
-                (float(xp.dot(ys, p)) + xp.dot(f[MY], p)) / total,
-                math.atan2(float(xp.dot(xp.sin(theta), p)), float(xp.dot(xp.cos(theta), p)))
-                + b.heading_offset)
+        # likely one: sums of (x, y, sin, cos) x p and p, on floats up to SMALL states.
+        if b.size <= SMALL:
+            sums = self._window_sums_small()
+        else:
+            sums = self._window_sums()
+        x, y, sin, cos, total = sums
+        mean = (x / total, y / total, math.atan2(sin, cos) + b.heading_offset)
         # The printed state is the one holding the estimate.
         state = [min(max(int(math.floor((mean[0] - s.x_min) / s.cell)), 0), s.nx - 1),
                  min(max(int(math.floor((mean[1] - s.y_min) / s.cell)), 0), s.ny - 1),
                  int(round((mean[2] - b.heading_offset) / s.bin_width)) % s.nk]
         return mean, mean, b.probability(state)
+
+    def _window_sums(self):
+        """(sum of x p, of y p, of sin(theta) p, of cos(theta) p, of p) over the listed states
+        within the estimate's window of the most likely one (theta less the heading offset)."""
+        b, s = self.state, self.states
+        best = b.index[:, b.argmax()].tolist()
+        near = b.near(best, self.window_cells, self.window_bins)
+        f, index = (b.fields, b.index) if near is None else (b.fields[:, near], b.index[:, near])
+        theta = index[2] * s.bin_width + f[MT]
+        rows = np.stack([s.xs[index[0]] + f[MX], s.ys[index[1]] + f[MY], np.sin(theta),
+                         np.cos(theta), np.ones_like(theta)])
+        return rows.dot(f[W]).tolist()
+
+    def _window_sums_small(self):
+        """_window_sums() on floats, state by state (a belief of at most SMALL states)."""
+        b, s = self.state, self.states
+        columns = b.fields.T.tolist()
+        index = b.index.T.tolist()
+        best = index[max(range(len(columns)), key=lambda n: columns[n][W])]
+        cells, bins, nk = self.window_cells, self.window_bins, s.nk
+        bi, bj, bk = best
+        xs, ys, width = s.xs, s.ys, s.bin_width
+        x = y = sin = cos = total = 0.0
+        for (p, mx, my, mt, *_), (i, j, k) in zip(columns, index):
+            if (abs(i - bi) <= cells and abs(j - bj) <= cells
+                    and abs((k - bk + nk // 2) % nk - nk // 2) <= bins):
+                theta = k * width + mt
+                x += (xs[i] + mx) * p
+                y += (ys[j] + my) * p
+                sin += math.sin(theta) * p
+                cos += math.cos(theta) * p
+                total += p
+        return x, y, sin, cos, total
 
     def _uniform_mean(self):
         """The mean pose of the floor alone, uniform over its window and every heading: the

@@ -30,6 +30,7 @@ import numpy as np
 
 from lab4.localization import elementwise
 from lab4.localization.belief import MEAN
+from lab4.localization.elementwise import SMALL
 
 # Gaussian values below this are set to 0 at continuous poses (the particle filter's factors).
 TINY = 1e-30
@@ -154,12 +155,24 @@ class MeasurementModel(DetectionModel):
         Written out per component of the mean and the covariance, so that one formula serves
         every state at once (numpy arrays of the n states) and, when the belief holds one
         state (most steps on lab4.bag), that state as Python floats, where numpy's cost per call
-        would be nearly all of the step (lab4.localization.elementwise)."""
+        would be nearly all of the step (lab4.localization.elementwise); up to SMALL states,
+        state by state on floats."""
         # (tag x, tag y, measured range, measured bearing) of each known-id detection.
         known = [self.tags[tag_id][:2] + (math.hypot(x, y), math.atan2(y, x))
                  for tag_id, x, y, _ in detections if tag_id in self.tags]
         if not known:
             return None, 0, len(detections)
+        unknown = len(detections) - len(known)
+        n = fields.shape[1]
+        if 1 < n <= SMALL:
+            # Each state's column a view of `fields`, which _update() writes into.
+            out = [self._update(known, centre, fields[:, s:s + 1])
+                   for s, centre in enumerate(zip(*(c.tolist() for c in centres)))]
+            return np.array(out), len(known), unknown
+        return self._update(known, centres, fields), len(known), unknown
+
+    def _update(self, known, centres, fields):
+        """update() of the `known` detections (tag x, tag y, range, bearing): the likelihoods."""
         xp, rows = elementwise.rows(fields)
         cx, cy, ct = ((c if isinstance(c, float) else float(c[0]) for c in centres)
                       if xp is elementwise.FLOATS else centres)
@@ -207,7 +220,7 @@ class MeasurementModel(DetectionModel):
             out = factor if out is None else out * factor
         elementwise.store(fields, xp, [mx + moved[0], my + moved[1], mt + moved[2],
                                        c00, c01, c02, c11, c12, c22], MEAN.start)
-        return out * self._scale ** len(known), len(known), len(detections) - len(known)
+        return out * self._scale ** len(known)
 
     def _tag_cells(self, tag_id):
         """TagCells of tag `tag_id`, made once per tag: the floor's bound and scoring read them

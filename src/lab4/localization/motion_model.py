@@ -26,6 +26,7 @@ import math
 
 from lab4.localization import elementwise
 from lab4.localization.belief import MT, MX
+from lab4.localization.elementwise import SMALL
 
 
 class MotionNoise(object):
@@ -65,27 +66,41 @@ class MotionModel(MotionNoise):
     def translate(self, belief, dx, dy):
         """Move `belief` (in place) by driving (dx, dy) metres in the robot frame: each state's
         mean along its own mean heading, its covariance through the motion's Jacobian, plus the
-        translation noise (per component, for the states as arrays or one as floats:
-        lab4.localization.elementwise)."""
-        xp, f, index = elementwise.rows(belief.fields, belief.index)
-        theta = index[2] * belief.grid.bin_width + (belief.heading_offset + f[MT])
-        cos, sin = xp.cos(theta), xp.sin(theta)
-        # The world displacement of each state (along, -across) and its derivative in the
-        # heading: the Jacobian J = (t0, t1, 0).
-        t1 = cos * dx - sin * dy
-        t0 = -(sin * dx + cos * dy)
-        _, mx, my, _, c00, c01, c02, c11, c12, c22 = f
+        translation noise (per component, for the states as arrays or one as floats, state by
+        state up to SMALL: lab4.localization.elementwise)."""
+        fields, index = belief.fields, belief.index
         noise = self.translation_variance(math.hypot(dx, dy))
-        # C + J c^T + c J^T + J J^T c_tt, c the heading column of C.
-        elementwise.store(belief.fields, xp, [
-            mx + t1, my - t0, f[MT],
-            c00 + (t0 * (c02 + t0 * c22) + c02 * t0) + noise,
-            c01 + (t0 * (c12 + t1 * c22) + c02 * t1),
-            c02 + t0 * c22,
-            c11 + (t1 * (c12 + t1 * c22) + c12 * t1) + noise,
-            c12 + t1 * c22], MX)
+        offset = (belief.grid.bin_width, belief.heading_offset)
+        if 1 < fields.shape[1] <= SMALL:
+            for s in range(fields.shape[1]):
+                _translate(fields[:, s:s + 1], index[:, s:s + 1], offset, dx, dy, noise)
+        else:
+            _translate(fields, index, offset, dx, dy, noise)
 
     def rotate(self, belief, dtheta, distance=0.0):
         """Turn `belief` (in place) by dtheta radians while driving `distance` metres: the turn
         is exact (the bins' heading offset), the noise widens each state's heading."""
         belief.turn(dtheta, self.rotation_variance(dtheta, distance))
+
+
+def _translate(fields, index, offset, dx, dy, noise):
+    """MotionModel.translate() of the states `fields` and `index` (Belief rows, or a view of
+    one state's column), `offset` the bins' (width, heading offset), `noise` the variance
+    added to x and y."""
+    xp, f, index = elementwise.rows(fields, index)
+    width, heading = offset
+    theta = index[2] * width + (heading + f[MT])
+    cos, sin = xp.cos(theta), xp.sin(theta)
+    # The world displacement of each state (along, -across) and its derivative in the
+    # heading: the Jacobian J = (t0, t1, 0).
+    t1 = cos * dx - sin * dy
+    t0 = -(sin * dx + cos * dy)
+    _, mx, my, _, c00, c01, c02, c11, c12, c22 = f
+    # C + J c^T + c J^T + J J^T c_tt, c the heading column of C.
+    elementwise.store(fields, xp, [
+        mx + t1, my - t0, f[MT],
+        c00 + (t0 * (c02 + t0 * c22) + c02 * t0) + noise,
+        c01 + (t0 * (c12 + t1 * c22) + c02 * t1),
+        c02 + t0 * c22,
+        c11 + (t1 * (c12 + t1 * c22) + c12 * t1) + noise,
+        c12 + t1 * c22], MX)
