@@ -398,19 +398,20 @@ class Belief(object):
             return float(np.dot(share[0] * share[1] * share[2], self.fields[W])) + floor
         total = floor
         si, sj, sk = state
-        (xc, xh), _, (tc, th) = self._halves
+        (cell, half), _, (width, half_bin) = self._halves
         erfc = math.erfc
-        for f, (i, j, k) in zip(self.fields.T.tolist(), self.index.T.tolist()):
-            _, mx, my, mt, xx, _, _, yy, _, tt = f
-            share = f[W]
-            for offset, spacing, half, mean, variance in (
-                    (si - i, xc, xh, mx, xx), (sj - j, xc, xh, my, yy),
-                    ((sk - k + nk // 2) % nk - nk // 2, tc, th, mt, tt)):
-                spread = math.sqrt(variance) + 1e-15
-                centre = offset * spacing - mean
-                share *= 0.5 * (erfc(-(centre + half) / spread * SQRT_HALF)
-                                - erfc(-(centre - half) / spread * SQRT_HALF))
-            total += share
+        for (w, mx, my, mt, xx, _, _, yy, _, tt), (i, j, k) in zip(self.fields.T.tolist(),
+                                                                   self.index.T.tolist()):
+            # Each axis: the CDF at the cell's (bin's) two edges, in units of the spread.
+            sx = SQRT_HALF / (math.sqrt(xx) + 1e-15)
+            sy = SQRT_HALF / (math.sqrt(yy) + 1e-15)
+            st = SQRT_HALF / (math.sqrt(tt) + 1e-15)
+            x = (si - i) * cell - mx
+            y = (sj - j) * cell - my
+            t = ((sk - k + nk // 2) % nk - nk // 2) * width - mt
+            total += 0.125 * w * ((erfc(-(x + half) * sx) - erfc(-(x - half) * sx))
+                                  * (erfc(-(y + half) * sy) - erfc(-(y - half) * sy))
+                                  * (erfc(-(t + half_bin) * st) - erfc(-(t - half_bin) * st)))
         return total
 
     def floor_states(self, i, j, k):

@@ -4,7 +4,8 @@ The grid filter's belief mostly holds one state (on lab4.bag 78 % of the steps),
 per call, about a microsecond, is then nearly all of a step: its motion and measurement updates
 are written per component (elementwise: +, -, *, / and the functions here), so that the same code
 runs on the rows of Belief.fields or, for a single state, on its column as floats, ten times
-faster. rows() picks the one or the other, store() writes the result back.
+faster. rows() picks the one or the other, store() writes the result back. A belief of a few
+states (up to SMALL) runs the floats state by state, each state's column a view of the rows.
 """
 import math
 
@@ -14,9 +15,10 @@ import numpy as np
 SQRT_HALF = math.sqrt(0.5)
 # Up to this many states, the grid filter runs its formulas state by state on floats (each
 # state's a few microseconds), beyond it on the arrays (tens of numpy calls a formula, about a
-# microsecond each, whatever the number of states): on lab4.bag the belief holds at most 8
-# states in 95 % of the steps.
-SMALL = 8
+# microsecond each, whatever the number of states): on lab4.bag the belief holds at most 24
+# states in 96-97 % of the steps (10 cm and 5 cm), and one filter run took 452 million
+# instructions at 8, 432 million at 24 (callgrind).
+SMALL = 24
 
 
 class Arrays(object):

@@ -108,6 +108,8 @@ class GridFilter(Localizer):
         # Whole cells of margin; the reported grid starts at cell (pad, pad) of `states`.
         self.pad = require_filter_memory(grid, margin)
         self.states = grid.padded(self.pad)
+        # The cells' centres as floats, for the few-states paths.
+        self._xs, self._ys = self.states.xs.tolist(), self.states.ys.tolist()
         self.initial_pose = initial_pose
         self.estimate_mode = estimate
         self.floor = belief_floor
@@ -351,7 +353,7 @@ class GridFilter(Localizer):
         best = index[max(range(len(columns)), key=lambda n: columns[n][W])]
         cells, bins, nk = self.window_cells, self.window_bins, s.nk
         bi, bj, bk = best
-        xs, ys, width = s.xs, s.ys, s.bin_width
+        xs, ys, width = self._xs, self._ys, s.bin_width
         x = y = sin = cos = total = 0.0
         for (p, mx, my, mt, *_), (i, j, k) in zip(columns, index):
             if (abs(i - bi) <= cells and abs(j - bj) <= cells
