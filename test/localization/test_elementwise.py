@@ -79,3 +79,23 @@ def test_a_few_states_on_floats_give_the_arrays_results(n, monkeypatch):
     # The update and the translation did move the states (the comparison is not of no-ops).
     assert not np.allclose(floats[3], _few_states(n).state.fields)
     assert not np.allclose(floats[4], _few_states(n).state.fields)
+
+
+@pytest.mark.parametrize('n', [0, 1, 3, elementwise.SMALL, elementwise.SMALL + 5])
+def test_row_operations_in_place_are_numpys(n):
+    # multiply, divide and add write into the row itself (a view of the fields), on floats up
+    # to SMALL elements and with numpy beyond: numpy's results, by a float or one per element.
+    rng = np.random.default_rng(n)
+    fields = rng.uniform(0.5, 2.0, (3, n))
+    expected = fields.copy()
+    per_state = rng.uniform(0.5, 2.0, n)
+    elementwise.multiply(fields[0], 0.3)
+    elementwise.divide(fields[1], per_state)
+    elementwise.add(fields[2], per_state.tolist())
+    expected[0] *= 0.3
+    expected[1] /= per_state
+    expected[2] += per_state
+    assert np.array_equal(fields, expected)
+    assert elementwise.row_sum(fields[0]) == pytest.approx(float(fields[0].sum()), rel=1e-15,
+                                                           abs=0.0)
+    assert type(elementwise.row_sum(fields[0])) is float

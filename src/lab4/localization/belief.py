@@ -40,6 +40,7 @@ import math
 
 import numpy as np
 
+from lab4.localization import elementwise
 from lab4.localization.elementwise import ARRAYS, SMALL, SQRT_HALF
 
 # Field rows of Belief.fields.
@@ -52,8 +53,10 @@ P = np.array([0, 0, 0, 1, 1, 2])
 Q = np.array([0, 1, 2, 1, 2, 2])
 FULL = np.array([[0, 1, 2], [1, 3, 4], [2, 4, 5]])
 DIAGONAL = np.array([0, 3, 5])
-# The rows of Belief.fields holding the variances of x, y and the heading.
+# The rows of Belief.fields holding the variances of x, y and the heading; the heading's as an
+# int (a numpy integer index costs more than the update it indexes).
 VARIANCES = COVARIANCE.start + DIAGONAL
+HEADING_VARIANCE = int(VARIANCES[2])
 # A state is split once its variance along x or y or the heading exceeds SPLIT steps^2, a
 # step being a whole number of cells (bins) of about SPLIT_STEP (m, rad) or one cell (bin) if
 # that is larger (see above; SPLIT must exceed the 2/3 steps^2 that a split takes off).
@@ -180,14 +183,14 @@ class Belief(object):
         return mean, (np.dot(f[COVARIANCE], w)[FULL] + np.dot(offsets * w, offsets.T)) / total
 
     def total(self):
-        return float(np.add.reduce(self.fields[W])) + self.floor * self.floor_count
+        return elementwise.row_sum(self.fields[W]) + self.floor * self.floor_count
 
     def normalise(self):
         """Scale to a total of 1; False (and unchanged) when nothing is left."""
         total = self.total()
         if not total > 0:
             return False
-        self.fields[W] /= total
+        elementwise.divide(self.fields[W], total)
         self.floor /= total
         return True
 
@@ -195,7 +198,7 @@ class Belief(object):
         """Turn every state by `angle` (exactly: the bins' offset) and add `variance` to each
         state's heading variance."""
         self.heading_offset = (self.heading_offset + angle) % (2.0 * math.pi)
-        self.fields[4 + FULL[2][2]] += variance
+        elementwise.add(self.fields[HEADING_VARIANCE], variance)
 
     def add(self, index, fields):
         """List more states (e.g. the floor's, scored by a measurement); merge() joins the ones
@@ -261,9 +264,9 @@ class Belief(object):
         do when every mean is still in its own)."""
         g = self.grid
         f = self.fields
-        if self.size == 1:
-            # One state: the same on its floats (a merge has nothing to join).
-            self._refile_one()
+        if self.size <= SMALL:
+            # A few states: the same on their floats.
+            self._refile_few()
             return
         if not (np.abs(f[MEAN]) > self._bounds).any():
             return
@@ -280,24 +283,28 @@ class Belief(object):
             self.keep(~outside.any(axis=0))
         self.merge()
 
-    def _refile_one(self):
-        """refile() of a belief of one state, on its floats (np.rint and round both halve to
-        even)."""
+    def _refile_few(self):
+        """refile() of a belief of at most SMALL states, on their floats (np.rint and round
+        both halve to even)."""
         g = self.grid
-        mean = self.fields[MEAN, 0].tolist()
-        if all(abs(v) <= b for v, b in zip(mean, self._bound_values)):
+        means = self.fields[MEAN].T.tolist()
+        bx, by, bt = self._bound_values
+        if all(abs(mx) <= bx and abs(my) <= by and abs(mt) <= bt for mx, my, mt in means):
             return
-        mx, my, mt = mean
-        ci, cj = round(mx * (1.0 / g.cell)), round(my * (1.0 / g.cell))
-        turns = mt * (1.0 / g.bin_width)
-        bins = round(turns) if abs(turns) > REBIN else 0
-        i, j, k = self.index[:, 0].tolist()
-        i, j = i + ci, j + cj
-        if not (0 <= i < g.nx and 0 <= j < g.ny):
-            self.keep(np.zeros(1, dtype=bool))
-            return
-        self.fields[MEAN, 0] = (mx - ci * g.cell, my - cj * g.cell, mt - bins * g.bin_width)
-        self.index[:, 0] = (i, j, (k + bins) % g.nk)
+        per_cell, per_bin = 1.0 / g.cell, 1.0 / g.bin_width
+        moved, index, inside = [], [], []
+        for (mx, my, mt), (i, j, k) in zip(means, self.index.T.tolist()):
+            ci, cj = round(mx * per_cell), round(my * per_cell)
+            turns = mt * per_bin
+            bins = round(turns) if abs(turns) > REBIN else 0
+            moved.append((mx - ci * g.cell, my - cj * g.cell, mt - bins * g.bin_width))
+            index.append((i + ci, j + cj, (k + bins) % g.nk))
+            inside.append(0 <= i + ci < g.nx and 0 <= j + cj < g.ny)
+        self.fields[MEAN] = list(zip(*moved))
+        self.index = np.array(list(zip(*index)), dtype=np.int64)
+        if not all(inside):
+            self.keep(np.array(inside))
+        self.merge()
 
     def merge(self):
         """One state per cell and bin: states filed under the same one are joined, probabilities
@@ -352,6 +359,11 @@ class Belief(object):
         if len(w) < 2 and (threshold > 0 or not len(w) or w[0] > 0):
             # Nothing, or one state that is its own largest.
             return
+        if threshold > 0 and len(w) <= SMALL:
+            # A few states: nothing to drop, most steps, seen on their floats.
+            values = w.tolist()
+            if min(values) >= threshold * max(values):
+                return
         self.keep(w >= threshold * float(w.max()) if threshold > 0 else w > 0)
 
     def argmax(self):

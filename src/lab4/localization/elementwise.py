@@ -8,6 +8,7 @@ faster. rows() picks the one or the other, store() writes the result back. A bel
 states (up to SMALL) runs the floats state by state, each state's column a view of the rows.
 """
 import math
+from itertools import repeat
 
 import numpy as np
 
@@ -108,6 +109,43 @@ def _cdf_table():
 
 ARRAYS = Arrays()
 FLOATS = Floats()
+
+
+def _pairs(row, value):
+    """(element, operand) of `row` (floats) and `value` (a float, or one per element)."""
+    if isinstance(value, float):
+        return zip(row.tolist(), repeat(value))
+    return zip(row.tolist(), value.tolist() if isinstance(value, np.ndarray) else value)
+
+
+# row *= value, row /= value, row += value in place (`value` a float, or a list or array of one
+# per element); at most SMALL elements on their floats, where numpy's in-place operation on a
+# few elements costs several times the floats' (about 3 against 1 microsecond).
+def multiply(row, value):
+    if len(row) > SMALL:
+        row *= value
+    else:
+        row[:] = [v * u for v, u in _pairs(row, value)]
+
+
+def divide(row, value):
+    if len(row) > SMALL:
+        row /= value
+    else:
+        row[:] = [v / u for v, u in _pairs(row, value)]
+
+
+def add(row, value):
+    if len(row) > SMALL:
+        row += value
+    else:
+        row[:] = [v + u for v, u in _pairs(row, value)]
+
+
+def row_sum(row):
+    """The sum of `row` (a float): at most SMALL elements in order on their floats, more by
+    numpy's pairwise sum."""
+    return sum(row.tolist()) if len(row) <= SMALL else float(np.add.reduce(row))
 
 
 def rows(fields, index=None):

@@ -47,6 +47,7 @@ import math
 import numpy as np
 
 from lab4.common.memory_limit import require_memory
+from lab4.localization import elementwise
 from lab4.localization.belief import MT, MX, MY, W, Belief
 from lab4.localization.elementwise import SMALL
 from lab4.localization.localizer import START, Localizer
@@ -272,17 +273,16 @@ class GridFilter(Localizer):
     def _update(self, stamp, seen):
         b = self.state
         fields = b.fields.copy()
-        fields[W] *= self._score(seen, fields)
         posterior = fields[W]
-        total = float(np.add.reduce(posterior))
+        elementwise.multiply(posterior, self._score(seen, fields))
+        total = elementwise.row_sum(posterior)
         if b.size:
             share = self.recovery.share(math.log(max(total, TINY_NORMAL)) / len(seen))
             if share:
                 # The detections stopped fitting the belief: the global belief competes.
                 self.counts['recoveries'] += 1
                 self.mix_global(share)
-                fields[W] *= 1.0 - share
-                posterior = fields[W]
+                posterior *= 1.0 - share
                 total *= 1.0 - share
         floor = None
         ranges = self._floor_ranges(seen, total) if b.floor > 0 else None
@@ -302,7 +302,7 @@ class GridFilter(Localizer):
             b.add(*floor)
         # The update moved the means: file them again (and merge what now shares a state).
         b.refile()
-        b.fields[W] *= (1.0 - self.floor) / total
+        elementwise.multiply(b.fields[W], (1.0 - self.floor) / total)
         b.floor = self.floor / self.states.size
         b.window = (0, self.states.nx, 0, self.states.ny)
         self._settle()
