@@ -145,7 +145,7 @@ def add(row, value):
 def row_sum(row):
     """The sum of `row` (a float): at most SMALL elements in order on their floats, more by
     numpy's pairwise sum."""
-    return sum(row.tolist()) if len(row) <= SMALL else float(np.add.reduce(row))
+    return sum(row.tolist(), 0.0) if len(row) <= SMALL else float(np.add.reduce(row))
 
 
 def rows(fields, index=None):
