@@ -3,19 +3,18 @@ the page; a rerun skips what is on disk; every bad input is one line and exit st
 one line and exit status 130 with nothing left running."""
 import csv
 import os
+import shlex
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 
 import pytest
 
-from grading_run import run_processes
+from grading_run import bubblewrap_possible, free_port, run_processes
 from lab4.common.paths import PKG_DIR, package_path
 from lab4.grading.command import main
-from lab4.grading.sandbox import BUBBLEWRAP, probe
 
 CLASS = package_path('examples', 'class')
 QUICK = ['--task', '1', '--starts', '13', '--max-time', '30', '--stall-limit', '4', '--jobs', '2']
@@ -68,7 +67,8 @@ def test_grades_page_and_figures(class_grades):
     page = (class_grades / 'grades' / 'index.html').read_text()
     for name in grades:
         assert '<li><b>%s</b>: maze7 start 13 (cell 13): <b>' % name in page
-    assert 'worth watching: maze7 start 13 (1 collisions, goal missed)' in page
+    assert 'worth watching: maze7 start 13 (1 collisions, goal missed, 2 of 3 entries without an estimate)' in page
+    assert 'reads the GPS or true pose' in page.split('<b>ben</b>')[1].split('<li>')[0]   # Ben's line
     figures = sorted(os.listdir(str(class_grades / 'grades' / 'figures')))
     assert 'ada-positions.png' in figures and 'ada-discrepancy.png' in figures
     assert (class_grades / 'grades' / 'runs' / 'cleo' / 'maze7-start13.txt').read_text().count('ZeroDivisionError') >= 1
@@ -85,16 +85,12 @@ def test_a_rerun_skips_the_runs_on_disk_and_reruns_a_changed_submission(class_gr
     assert status == 0 and ': 5 runs, 4 already in ' in out.splitlines()[0]
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
-
 @pytest.mark.parametrize('case, message', [
     ('missing', 'error: SUBMISSIONS {missing}: no such folder'),
     ('file', 'error: SUBMISSIONS {file}: not a folder'),
     ('empty', 'error: SUBMISSIONS {empty}: no submissions in it (a subfolder or a .py file each)'),
+    ('archives', 'error: SUBMISSIONS {archives}: no submissions in it (a subfolder or a .py file each); it holds 2 '
+                 'other entries, e.g. ann.zip (unpack archives first)'),
     ('bad world', "error: broken.xml: <wall> #1 has x1='a', which is not a number"),
     ('start', 'error: --starts 26: the world has starts 1..25'),
     ('out under a file', 'error: --out {file}/grades cannot be written: '),
@@ -102,13 +98,23 @@ def free_port():
     ('submissions inside out', 'error: --out {tmp} and SUBMISSIONS {empty}: one is inside the other'),
     ('pattern', "error: --estimate-pattern 'cell (': not a regular expression"),
     ('scheduler', 'error: --scheduler tcp://127.0.0.1:{port}: no Dask scheduler answers there within 5 s'),
+    ('scheduler address', 'error: --scheduler 127.0.0.1: not a scheduler address (tcp://HOST:PORT'),
+    ('rubric fifo', 'error: --rubric {fifo} is a FIFO (named pipe), not a regular file'),
+    ('no controller', 'error: SUBMISSIONS {helpers}: no submission has a controller (ann: no .py file creates the robot'),
 ])
 def test_bad_input_is_one_line_and_status_2(tmp_path, capsys, case, message):
     names = {'missing': str(tmp_path / 'missing'), 'file': str(tmp_path / 'a.txt'), 'empty': str(tmp_path / 'empty'),
-             'tmp': str(tmp_path), 'port': free_port()}
+             'tmp': str(tmp_path), 'port': free_port(), 'fifo': str(tmp_path / 'rubric.yaml'),
+             'helpers': str(tmp_path / 'helpers'), 'archives': str(tmp_path / 'archives')}
     (tmp_path / 'a.txt').write_text('x')
     (tmp_path / 'empty').mkdir()
     (tmp_path / 'broken.xml').write_text('<world><wall x1="a"/></world>')
+    os.mkfifo(names['fifo'])
+    (tmp_path / 'archives').mkdir()
+    for name in ('ann.zip', 'notes.txt'):
+        (tmp_path / 'archives' / name).write_text('x')
+    (tmp_path / 'helpers' / 'ann').mkdir(parents=True)
+    (tmp_path / 'helpers' / 'ann' / 'nav.py').write_text('def speed(x):\n    return 2 * x\n')
     out = str(tmp_path / 'out')
     args = {'missing': [names['missing']], 'file': [names['file']], 'empty': [names['empty']],
             'bad world': [CLASS, '--world', str(tmp_path / 'broken.xml')], 'start': [CLASS, '--starts', '26'],
@@ -116,7 +122,9 @@ def test_bad_input_is_one_line_and_status_2(tmp_path, capsys, case, message):
             'out inside': [names['empty'], '--out', names['empty'] + '/grades'],
             'submissions inside out': [names['empty'], '--out', str(tmp_path)],
             'pattern': [CLASS, '--estimate-pattern', 'cell ('],
-            'scheduler': [CLASS, '--scheduler', 'tcp://127.0.0.1:%d' % names['port']]}[case]
+            'scheduler': [CLASS, '--scheduler', 'tcp://127.0.0.1:%d' % names['port']],
+            'scheduler address': [CLASS, '--scheduler', '127.0.0.1'], 'rubric fifo': [CLASS, '--rubric', names['fifo']],
+            'no controller': [names['helpers']], 'archives': [names['archives']]}[case]
     if '--out' not in args:
         args += ['--out', out]
     status, stdout, err = grade(capsys, *(args + ['--task', '1']))
@@ -124,7 +132,7 @@ def test_bad_input_is_one_line_and_status_2(tmp_path, capsys, case, message):
     assert len(err.splitlines()) == 1 and err.startswith(message.format(**names)), err
 
 
-@pytest.mark.skipif(probe()[0] != BUBBLEWRAP, reason='bubblewrap cannot start here')
+@pytest.mark.skipif(bubblewrap_possible() != '', reason=bubblewrap_possible())
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM])
 def test_ctrl_c_is_one_line_status_130_and_nothing_left_running(tmp_path, stop):
     (tmp_path / 'class').mkdir()
@@ -147,3 +155,17 @@ def test_ctrl_c_is_one_line_status_130_and_nothing_left_running(tmp_path, stop):
     assert run_processes(runs) == []
     assert os.listdir(runs) == []          # the runs' temporary folders went too
     os.rmdir(runs)
+
+
+def test_the_replay_command_on_the_page_survives_a_folder_name_with_spaces(tmp_path):
+    from lab4.grading.command import build_parser
+    from lab4.grading.gradebook import replay_command
+    from lab4.grading.submissions import Submission
+    args = build_parser().parse_args(['x', '--task', '1'])
+    folder = tmp_path / 'Doe, Jane_123_assignsubmission_file_'
+    folder.mkdir()
+    student = Submission(folder.name, str(folder), {}, 'lab4 task1.py', None, None)
+    spec = {'world': {'ref': 'task1'}, 'start': 13, 'seed': 0, 'max_time': 300.0, 'controller': 'lab4 task1.py',
+            'my_robot': None, 'robot': 'auto', 'noise': 'default'}
+    words = shlex.split(replay_command(args, student, spec))
+    assert words[:4] == ['rosrun', 'lab4', 'fairis', str(folder / 'lab4 task1.py')]

@@ -95,9 +95,12 @@ class MazeSimulation(object):
         self.steps = 0
         self.ended = False
         self._left_wheels = model.side_mask()
+        self._left_index = np.flatnonzero(self._left_wheels).tolist()
+        self._right_index = np.flatnonzero(~self._left_wheels).tolist()
         self.wheels = np.zeros(len(model.wheel_names))      # commanded rad/s, per wheel
         self.encoders = np.zeros(len(model.wheel_names))
         self._cache = {}
+        self._ray_directions = (None, None)     # heading, (cos, sin) of the lidar rays' world angles
         pose = start_pose if start_pose is not None else world.start(0)
         self.teleport(*StartPose(*pose))
 
@@ -116,11 +119,19 @@ class MazeSimulation(object):
     @property
     def left(self):
         """rad/s the left side moves at: the mean of its wheels' commands."""
-        return float(np.mean(self.wheels[self._left_wheels]))
+        return self._side_mean(self._left_index)
 
     @property
     def right(self):
-        return float(np.mean(self.wheels[~self._left_wheels]))
+        return self._side_mean(self._right_index)
+
+    def _side_mean(self, index):
+        # np.mean's own sum (from +0.0, in order) and division, bit for bit, without its
+        # per-call cost: the simulator asks for both sides every step.
+        wheels, total = self.wheels, 0.0
+        for i in index:
+            total += float(wheels[i])
+        return total / len(index)
 
     def teleport(self, x, y, theta):
         """Put the robot at a pose (FAIRIS teleport); encoders keep counting, as in Webots.
@@ -188,7 +199,12 @@ class MazeSimulation(object):
 
     def _lidar(self):
         model = self.model
-        ranges = cast_rays(self.x, self.y, self.theta + model.lidar_angles, self.edges, self.collider.circles)
+        angles = self.theta + model.lidar_angles
+        # The rays' directions stay while the heading does (a straight drive): the same values.
+        if self._ray_directions[0] != self.theta:
+            self._ray_directions = (self.theta, (np.cos(angles), np.sin(angles)))
+        ranges = cast_rays(self.x, self.y, angles, self.edges, self.collider.circles, step=model.lidar_step,
+                           directions=self._ray_directions[1])
         sigma = self.noise['lidar_sigma']
         if sigma > 0.0:
             ranges = ranges + sigma * self._rng(_LIDAR).standard_normal(ranges.shape)
