@@ -54,10 +54,9 @@ def _few_states(n, seed=1):
 
 @pytest.mark.parametrize('n', [2, 5, 24])
 def test_a_few_states_on_floats_give_the_arrays_results(n, monkeypatch):
-    # Up to SMALL states the measurement update, the translation, the split, a state's
-    # probability and the estimate's window sums run state by state on floats; the arrays' path
-    # (SMALL 0) is the reference: the same numbers to rounding, the same states in the same
-    # order.
+    # Up to SMALL states the measurement update, the translation, a state's probability and the
+    # estimate's window sums run state by state on floats; the arrays' path (SMALL 0) is the
+    # reference: the same numbers to rounding.
     assert n <= elementwise.SMALL
     detections = [(1, 1.8, 0.4, 0.3), (2, 0.9, -1.2, 0.3)]
     results = []
@@ -71,17 +70,12 @@ def test_a_few_states_on_floats_give_the_arrays_results(n, monkeypatch):
         fields = state.fields.copy()
         likelihood = f.measurement_model.update(detections, state.centres(), fields)[0]
         f.motion.translate(state, 0.05, 0.01)
-        wide = _few_states(n).state
-        wide.fields[COVARIANCE, ::2] *= 40.0     # every other state wider than SPLIT
-        assert wide.spill()
-        results.append((probability, sums, likelihood, fields, state.fields.copy(),
-                        wide.fields, wide.index))
+        results.append((probability, sums, likelihood, fields, state.fields.copy()))
     floats, arrays = results
     assert floats[0] == pytest.approx(arrays[0], rel=1e-12) and floats[0] > 0
     assert floats[1] == pytest.approx(arrays[1], rel=1e-12)
     for a, b in zip(floats[2:], arrays[2:]):
         assert np.allclose(a, b, rtol=1e-12, atol=1e-15)
-    assert floats[5].shape == (10, n + 2 * len(range(0, n, 2)))   # each wide one in three
     # The update and the translation did move the states (the comparison is not of no-ops).
     assert not np.allclose(floats[3], _few_states(n).state.fields)
     assert not np.allclose(floats[4], _few_states(n).state.fields)

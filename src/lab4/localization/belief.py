@@ -51,7 +51,6 @@ MEAN = slice(1, 4)
 # Q[n]) is row 4 + n; FULL[a][b] is the row offset of entry (a, b).
 P = np.array([0, 0, 0, 1, 1, 2])
 Q = np.array([0, 1, 2, 1, 2, 2])
-P_VALUES, Q_VALUES = P.tolist(), Q.tolist()
 FULL = np.array([[0, 1, 2], [1, 3, 4], [2, 4, 5]])
 DIAGONAL = np.array([0, 3, 5])
 # The rows of Belief.fields holding the variances of x, y and the heading; the heading's as an
@@ -101,7 +100,6 @@ class Belief(object):
                                 grid.bin_width * max(1, round(SPLIT_STEP[1] / grid.bin_width))])
         self._per_square = 1.0 / self._steps[:, None] ** 2
         self._per_square_values = self._per_square[:, 0].tolist()
-        self._step_values = self._steps.tolist()
 
     @classmethod
     def gaussian(cls, grid, pose, sigma_xy, sigma_theta):
@@ -221,7 +219,11 @@ class Belief(object):
         (the covariance's column), each 2/3 steps^2 narrower there: the parts' weights and
         moments add up exactly to the state's. True if any state was split."""
         if self.size <= SMALL:
-            return self._spill_few()
+            # Few states (most steps): the same test on their floats, without numpy's cost per
+            # call.
+            if not any(v * r > SPLIT for row, r in zip(self.fields[VARIANCES].tolist(),
+                                                       self._per_square_values) for v in row):
+                return False
         cov = self.fields[COVARIANCE]
         ratio = cov[DIAGONAL] * self._per_square
         if not (ratio > SPLIT).any():
@@ -247,36 +249,6 @@ class Belief(object):
             parts.append(part)
         self.index = np.concatenate([self.index, self.index[:, big], self.index[:, big]], axis=1)
         self.fields = np.concatenate(parts, axis=1)
-        return True
-
-    def _spill_few(self):
-        """spill() of a belief of at most SMALL states, on their floats, state by state (the
-        same parts in the same order)."""
-        if not any(v * r > SPLIT for row, r in zip(self.fields[VARIANCES].tolist(),
-                                                   self._per_square_values) for v in row):
-            return False
-        columns = self.fields.T.tolist()
-        index = self.index.T.tolist()
-        lower, upper, split = [], [], []
-        for n, column in enumerate(columns):
-            w, mx, my, mt, c00, c01, c02, c11, c12, c22 = column
-            ratios = [v * r for v, r in zip((c00, c11, c22), self._per_square_values)]
-            axis = ratios.index(max(ratios))
-            if not ratios[axis] > SPLIT:
-                continue
-            step = self._step_values[axis]
-            full = ((c00, c01, c02), (c01, c11, c12), (c02, c12, c22))
-            direction = [full[a][axis] / full[axis][axis] for a in range(3)]
-            reduced = [c - (2.0 / 3.0) * step * step * direction[p] * direction[q]
-                       for c, p, q in zip(column[COVARIANCE], P_VALUES, Q_VALUES)]
-            third = w / 3.0
-            columns[n] = [third, mx, my, mt] + reduced
-            for sign, parts in ((-1.0, lower), (1.0, upper)):
-                parts.append([third] + [m + sign * step * d
-                                        for m, d in zip((mx, my, mt), direction)] + reduced)
-            split.append(index[n])
-        self.fields = np.array(columns + lower + upper).T.copy()
-        self.index = np.array(index + split + split, dtype=np.int64).T.copy()
         return True
 
     def bucket(self):
