@@ -346,6 +346,9 @@ def to_frame(pose, detections):
 def reprojection_residuals(pose, detections, tags):
     """Tag reprojection residual (m, in x-y) of each known-id detection seen from world `pose`:
     the distance from where the pose puts the tag to where the map has it."""
-    return [math.hypot(x - tags[tag_id][0], y - tags[tag_id][1])
-            for tag_id, x, y, _ in to_frame(pose, detections) if tag_id in tags]
+    px, py, pt = pose
+    c, s = math.cos(pt), math.sin(pt)
+    # to_frame()'s sums, written out: this runs three times for every measurement step.
+    return [math.hypot(px + c * x - s * y - tags[tag_id][0], py + s * x + c * y - tags[tag_id][1])
+            for tag_id, x, y, _ in detections if tag_id in tags]
 
