@@ -350,7 +350,8 @@ class GridFilter(Localizer):
         b, s = self.state, self.states
         columns = b.fields.T.tolist()
         index = b.index.T.tolist()
-        best = index[max(range(len(columns)), key=lambda n: columns[n][W])]
+        weights = [column[W] for column in columns]
+        best = index[weights.index(max(weights))]
         cells, bins, nk = self.window_cells, self.window_bins, s.nk
         bi, bj, bk = best
         xs, ys, width = self._xs, self._ys, s.bin_width
