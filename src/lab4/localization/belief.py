@@ -41,7 +41,7 @@ import math
 import numpy as np
 
 from lab4.localization import elementwise
-from lab4.localization.elementwise import ARRAYS
+from lab4.localization.elementwise import ARRAYS, SMALL, SQRT_HALF
 
 # Field rows of Belief.fields.
 W, MX, MY, MT = 0, 1, 2, 3
@@ -53,8 +53,10 @@ P = np.array([0, 0, 0, 1, 1, 2])
 Q = np.array([0, 1, 2, 1, 2, 2])
 FULL = np.array([[0, 1, 2], [1, 3, 4], [2, 4, 5]])
 DIAGONAL = np.array([0, 3, 5])
-# The rows of Belief.fields holding the variances of x, y and the heading.
+# The rows of Belief.fields holding the variances of x, y and the heading; the heading's as an
+# int (a numpy integer index costs more than the update it indexes).
 VARIANCES = COVARIANCE.start + DIAGONAL
+HEADING_VARIANCE = int(VARIANCES[2])
 # A state is split once its variance along x or y or the heading exceeds SPLIT steps^2, a
 # step being a whole number of cells (bins) of about SPLIT_STEP (m, rad) or one cell (bin) if
 # that is larger (see above; SPLIT must exceed the 2/3 steps^2 that a split takes off).
@@ -85,6 +87,9 @@ class Belief(object):
         self._bound_values = self._bounds[:, 0].tolist()
         # Cell, cell, bin (3, 1, 1), and their inverse squares: variances in cells^2 and bins^2.
         self._spacing = np.array([grid.cell, grid.cell, grid.bin_width])[:, None, None]
+        self._per_spacing = 1.0 / self._spacing[:, 0]
+        # The grid's cells along x and y, (2, 1).
+        self._extent = np.array([[grid.nx], [grid.ny]])
         # The upper and lower edge of a cell (bin) from its centre, (2, 3, 1, 1).
         self._edges = np.stack([0.5 * self._spacing, -0.5 * self._spacing])
         # The same as floats, per axis: the spacing and half of it.
@@ -178,14 +183,14 @@ class Belief(object):
         return mean, (np.dot(f[COVARIANCE], w)[FULL] + np.dot(offsets * w, offsets.T)) / total
 
     def total(self):
-        return float(np.add.reduce(self.fields[W])) + self.floor * self.floor_count
+        return elementwise.row_sum(self.fields[W]) + self.floor * self.floor_count
 
     def normalise(self):
         """Scale to a total of 1; False (and unchanged) when nothing is left."""
         total = self.total()
         if not total > 0:
             return False
-        self.fields[W] /= total
+        elementwise.divide(self.fields[W], total)
         self.floor /= total
         return True
 
@@ -193,7 +198,7 @@ class Belief(object):
         """Turn every state by `angle` (exactly: the bins' offset) and add `variance` to each
         state's heading variance."""
         self.heading_offset = (self.heading_offset + angle) % (2.0 * math.pi)
-        self.fields[4 + FULL[2][2]] += variance
+        elementwise.add(self.fields[HEADING_VARIANCE], variance)
 
     def add(self, index, fields):
         """List more states (e.g. the floor's, scored by a measurement); merge() joins the ones
@@ -213,10 +218,11 @@ class Belief(object):
         a step either side, along the direction in which the other coordinates follow that one
         (the covariance's column), each 2/3 steps^2 narrower there: the parts' weights and
         moments add up exactly to the state's. True if any state was split."""
-        if self.size == 1:
-            # One state (most steps): the same test on its floats, without numpy's cost per call.
-            if not any(v * r > SPLIT for v, r in zip(self.fields[VARIANCES, 0].tolist(),
-                                                     self._per_square_values)):
+        if self.size <= SMALL:
+            # Few states (most steps): the same test on their floats, without numpy's cost per
+            # call.
+            if not any(v * r > SPLIT for row, r in zip(self.fields[VARIANCES].tolist(),
+                                                       self._per_square_values) for v in row):
                 return False
         cov = self.fields[COVARIANCE]
         ratio = cov[DIAGONAL] * self._per_square
@@ -258,21 +264,46 @@ class Belief(object):
         do when every mean is still in its own)."""
         g = self.grid
         f = self.fields
-        if self.size == 1:
-            # One state: the same test on its floats.
-            if all(abs(v) <= b for v, b in zip(f[MEAN, 0].tolist(), self._bound_values)):
-                return
-        elif not (np.abs(f[MEAN]) > self._bounds).any():
+        if self.size <= SMALL:
+            # A few states: the same on their floats.
+            self._refile_few()
             return
-        cells = np.rint(f[MX:MY + 1] * (1.0 / g.cell))
-        turns = f[MT] * (1.0 / g.bin_width)
-        bins = np.rint(turns) * (np.abs(turns) > REBIN)
-        f[MX:MY + 1] -= cells * g.cell
-        f[MT] -= bins * g.bin_width
+        if not (np.abs(f[MEAN]) > self._bounds).any():
+            return
+        # Whole cells and bins to move by (the bins' only beyond REBIN), in one array.
+        scaled = f[MEAN] * self._per_spacing
+        steps = np.rint(scaled)
+        steps[2] *= np.abs(scaled[2]) > REBIN
+        f[MEAN] -= steps * self._spacing[:, 0]
         index = self.index
-        index[:2] += cells.astype(np.int64)
-        index[2] = (index[2] + bins.astype(np.int64)) % g.nk
-        self.keep((index[0] >= 0) & (index[0] < g.nx) & (index[1] >= 0) & (index[1] < g.ny))
+        index += steps.astype(np.int64)
+        index[2] %= g.nk
+        outside = (index[:2] < 0) | (index[:2] >= self._extent)
+        if outside.any():
+            self.keep(~outside.any(axis=0))
+        self.merge()
+
+    def _refile_few(self):
+        """refile() of a belief of at most SMALL states, on their floats (np.rint and round
+        both halve to even)."""
+        g = self.grid
+        means = self.fields[MEAN].T.tolist()
+        bx, by, bt = self._bound_values
+        if all(abs(mx) <= bx and abs(my) <= by and abs(mt) <= bt for mx, my, mt in means):
+            return
+        per_cell, per_bin = 1.0 / g.cell, 1.0 / g.bin_width
+        moved, index, inside = [], [], []
+        for (mx, my, mt), (i, j, k) in zip(means, self.index.T.tolist()):
+            ci, cj = round(mx * per_cell), round(my * per_cell)
+            turns = mt * per_bin
+            bins = round(turns) if abs(turns) > REBIN else 0
+            moved.append((mx - ci * g.cell, my - cj * g.cell, mt - bins * g.bin_width))
+            index.append((i + ci, j + cj, (k + bins) % g.nk))
+            inside.append(0 <= i + ci < g.nx and 0 <= j + cj < g.ny)
+        self.fields[MEAN] = list(zip(*moved))
+        self.index = np.array(list(zip(*index)), dtype=np.int64)
+        if not all(inside):
+            self.keep(np.array(inside))
         self.merge()
 
     def merge(self):
@@ -284,7 +315,11 @@ class Belief(object):
             return
         g = self.grid
         i, j, k = self.index
-        which, last = self._slots((i * g.ny + j) * g.nk + k)
+        key = (i * g.ny + j) * g.nk + k
+        if n <= SMALL and len(set(key.tolist())) == n:
+            # Nothing shares a state (the set costs less than the table's few calls).
+            return
+        which, last = self._slots(key)
         m = int(last.sum())
         if m == n:
             return
@@ -324,6 +359,11 @@ class Belief(object):
         if len(w) < 2 and (threshold > 0 or not len(w) or w[0] > 0):
             # Nothing, or one state that is its own largest.
             return
+        if threshold > 0 and len(w) <= SMALL:
+            # A few states: nothing to drop, most steps, seen on their floats.
+            values = w.tolist()
+            if min(values) >= threshold * max(values):
+                return
         self.keep(w >= threshold * float(w.max()) if threshold > 0 else w > 0)
 
     def argmax(self):
@@ -356,22 +396,35 @@ class Belief(object):
 
     def probability(self, state):
         """The probability of `state` (i, j, k): the listed states' Gaussians integrated over
-        its cell and bin (axis by axis, as _shares), plus the floor's."""
-        nk = self.grid.nk
-        xp, f, index = elementwise.rows(self.fields, self.index)
-        offsets = (state[0] - index[0], state[1] - index[1],
-                   (state[2] - index[2] + nk // 2) % nk - nk // 2)
-        edges = []
-        for axis, (offset, (spacing, half)) in enumerate(zip(offsets, self._halves)):
-            spread = xp.sqrt(f[VARIANCES[axis]]) + 1e-15
-            centre = offset * spacing - f[MEAN.start + axis]
-            edges += [(centre + half) / spread, (centre - half) / spread]
-        # The six edges' CDF in one call.
-        cdf = xp.ndtrs(edges)
-        share = (cdf[0] - cdf[1]) * (cdf[2] - cdf[3]) * (cdf[4] - cdf[5])
+        its cell and bin (axis by axis: _shares; up to SMALL states the same on their floats,
+        state by state), plus the floor's."""
         i0, i1, j0, j1 = self.window
         floor = self.floor if i0 <= state[0] < i1 and j0 <= state[1] < j1 else 0.0
-        return float(xp.dot(share, f[W])) + floor
+        nk = self.grid.nk
+        if self.size > SMALL:
+            # Every state's offset from `state` in whole cells and bins, the bins' the nearer way
+            # round; the three axes' shares in one _shares call.
+            offsets = np.array(state)[:, None] - self.index
+            offsets[2] = (offsets[2] + nk // 2) % nk - nk // 2
+            share = self._shares(offsets[:, None, :], 3)[:, 0]
+            return float(np.dot(share[0] * share[1] * share[2], self.fields[W])) + floor
+        total = floor
+        si, sj, sk = state
+        (cell, half), _, (width, half_bin) = self._halves
+        erfc = math.erfc
+        for (w, mx, my, mt, xx, _, _, yy, _, tt), (i, j, k) in zip(self.fields.T.tolist(),
+                                                                   self.index.T.tolist()):
+            # Each axis: the CDF at the cell's (bin's) two edges, in units of the spread.
+            sx = SQRT_HALF / (math.sqrt(xx) + 1e-15)
+            sy = SQRT_HALF / (math.sqrt(yy) + 1e-15)
+            st = SQRT_HALF / (math.sqrt(tt) + 1e-15)
+            x = (si - i) * cell - mx
+            y = (sj - j) * cell - my
+            t = ((sk - k + nk // 2) % nk - nk // 2) * width - mt
+            total += 0.125 * w * ((erfc(-(x + half) * sx) - erfc(-(x - half) * sx))
+                                  * (erfc(-(y + half) * sy) - erfc(-(y - half) * sy))
+                                  * (erfc(-(t + half_bin) * st) - erfc(-(t - half_bin) * st)))
+        return total
 
     def floor_states(self, i, j, k):
         """(index (3, m), fields (10, m)) of the floor's states (i, j, k) (arrays) as listed

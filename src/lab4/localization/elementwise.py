@@ -4,14 +4,22 @@ The grid filter's belief mostly holds one state (on lab4.bag 78 % of the steps),
 per call, about a microsecond, is then nearly all of a step: its motion and measurement updates
 are written per component (elementwise: +, -, *, / and the functions here), so that the same code
 runs on the rows of Belief.fields or, for a single state, on its column as floats, ten times
-faster. rows() picks the one or the other, store() writes the result back.
+faster. rows() picks the one or the other, store() writes the result back. A belief of a few
+states (up to SMALL) runs the floats state by state, each state's column a view of the rows.
 """
 import math
+from itertools import repeat
 
 import numpy as np
 
 
 SQRT_HALF = math.sqrt(0.5)
+# Up to this many states, the grid filter runs its formulas state by state on floats (each
+# state's a few microseconds), beyond it on the arrays (tens of numpy calls a formula, about a
+# microsecond each, whatever the number of states): on lab4.bag the belief holds at most 24
+# states in 96-97 % of the steps (10 cm and 5 cm), and one filter run took 452 million
+# instructions at 8, 432 million at 24 (callgrind).
+SMALL = 24
 
 
 class Arrays(object):
@@ -101,6 +109,43 @@ def _cdf_table():
 
 ARRAYS = Arrays()
 FLOATS = Floats()
+
+
+def _pairs(row, value):
+    """(element, operand) of `row` (floats) and `value` (a float, or one per element)."""
+    if isinstance(value, float):
+        return zip(row.tolist(), repeat(value))
+    return zip(row.tolist(), value.tolist() if isinstance(value, np.ndarray) else value)
+
+
+# row *= value, row /= value, row += value in place (`value` a float, or a list or array of one
+# per element); at most SMALL elements on their floats, where numpy's in-place operation on a
+# few elements costs several times the floats' (about 3 against 1 microsecond).
+def multiply(row, value):
+    if len(row) > SMALL:
+        row *= value
+    else:
+        row[:] = [v * u for v, u in _pairs(row, value)]
+
+
+def divide(row, value):
+    if len(row) > SMALL:
+        row /= value
+    else:
+        row[:] = [v / u for v, u in _pairs(row, value)]
+
+
+def add(row, value):
+    if len(row) > SMALL:
+        row += value
+    else:
+        row[:] = [v + u for v, u in _pairs(row, value)]
+
+
+def row_sum(row):
+    """The sum of `row` (a float): at most SMALL elements in order on their floats, more by
+    numpy's pairwise sum."""
+    return sum(row.tolist(), 0.0) if len(row) <= SMALL else float(np.add.reduce(row))
 
 
 def rows(fields, index=None):

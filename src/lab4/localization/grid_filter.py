@@ -49,6 +49,7 @@ import numpy as np
 from lab4.common.memory_limit import require_memory
 from lab4.localization import elementwise
 from lab4.localization.belief import MT, MX, MY, W, Belief
+from lab4.localization.elementwise import SMALL
 from lab4.localization.localizer import START, Localizer
 from lab4.localization.measurement_model import MeasurementModel
 from lab4.localization.motion_model import MotionModel
@@ -108,6 +109,8 @@ class GridFilter(Localizer):
         # Whole cells of margin; the reported grid starts at cell (pad, pad) of `states`.
         self.pad = require_filter_memory(grid, margin)
         self.states = grid.padded(self.pad)
+        # The cells' centres as floats, for the few-states paths.
+        self._xs, self._ys = self.states.xs.tolist(), self.states.ys.tolist()
         self.initial_pose = initial_pose
         self.estimate_mode = estimate
         self.floor = belief_floor
@@ -270,17 +273,16 @@ class GridFilter(Localizer):
     def _update(self, stamp, seen):
         b = self.state
         fields = b.fields.copy()
-        fields[W] *= self._score(seen, fields)
         posterior = fields[W]
-        total = float(np.add.reduce(posterior))
+        elementwise.multiply(posterior, self._score(seen, fields))
+        total = elementwise.row_sum(posterior)
         if b.size:
             share = self.recovery.share(math.log(max(total, TINY_NORMAL)) / len(seen))
             if share:
                 # The detections stopped fitting the belief: the global belief competes.
                 self.counts['recoveries'] += 1
                 self.mix_global(share)
-                fields[W] *= 1.0 - share
-                posterior = fields[W]
+                posterior *= 1.0 - share
                 total *= 1.0 - share
         floor = None
         ranges = self._floor_ranges(seen, total) if b.floor > 0 else None
@@ -300,7 +302,7 @@ class GridFilter(Localizer):
             b.add(*floor)
         # The update moved the means: file them again (and merge what now shares a state).
         b.refile()
-        b.fields[W] *= (1.0 - self.floor) / total
+        elementwise.multiply(b.fields[W], (1.0 - self.floor) / total)
         b.floor = self.floor / self.states.size
         b.window = (0, self.states.nx, 0, self.states.ny)
         self._settle()
@@ -308,38 +310,70 @@ class GridFilter(Localizer):
 
     def _belief_estimate(self):
         """(the printed state's pose, the estimate at the anchor, the printed state's
-        probability)."""
+        probability); for the floor alone (a uniform belief: no most likely state) (None, its
+        mean pose, a state's probability)."""
         b, s = self.state, self.states
-        n = b.argmax()
-        if n is None:
-            # The floor alone (global mode before its first measurement): its first state.
-            i0, _, j0, _ = b.window
-            centre = (float(s.xs[i0]), float(s.ys[j0]), b.heading_offset)
-            return centre, centre, b.floor
-        best = b.index[:, n].tolist()
-        i, j, k = best
+        if not b.size:
+            return None, self._uniform_mean(), b.floor
         if self.estimate_mode == 'cell':
+            i, j, k = best = b.index[:, b.argmax()].tolist()
             centre = (float(s.xs[i]), float(s.ys[j]), k * s.bin_width + b.heading_offset)
             return centre, centre, b.probability(best)
         # Probability-weighted mean pose of the listed states in the window around the most
-        # likely one.
-        near = b.near(best, self.window_cells, self.window_bins)
-        xp, f, index = elementwise.rows(*((b.fields, b.index) if near is None
-                                          else (b.fields[:, near], b.index[:, near])))
-        p = f[W]
-        total = float(xp.total(p))
-        theta = index[2] * s.bin_width + f[MT]
-        xs, ys = ((s.xs[index[0]], s.ys[index[1]]) if xp is elementwise.ARRAYS
-                  else (float(s.xs[index[0]]), float(s.ys[index[1]])))
-        mean = ((float(xp.dot(xs, p)) + xp.dot(f[MX], p)) / total,
-                (float(xp.dot(ys, p)) + xp.dot(f[MY], p)) / total,
-                math.atan2(float(xp.dot(xp.sin(theta), p)), float(xp.dot(xp.cos(theta), p)))
-                + b.heading_offset)
+        # likely one: sums of (x, y, sin, cos) x p and p, on floats up to SMALL states.
+        if b.size <= SMALL:
+            sums = self._window_sums_small()
+        else:
+            sums = self._window_sums()
+        x, y, sin, cos, total = sums
+        mean = (x / total, y / total, math.atan2(sin, cos) + b.heading_offset)
         # The printed state is the one holding the estimate.
         state = [min(max(int(math.floor((mean[0] - s.x_min) / s.cell)), 0), s.nx - 1),
                  min(max(int(math.floor((mean[1] - s.y_min) / s.cell)), 0), s.ny - 1),
                  int(round((mean[2] - b.heading_offset) / s.bin_width)) % s.nk]
         return mean, mean, b.probability(state)
+
+    def _window_sums(self):
+        """(sum of x p, of y p, of sin(theta) p, of cos(theta) p, of p) over the listed states
+        within the estimate's window of the most likely one (theta less the heading offset)."""
+        b, s = self.state, self.states
+        best = b.index[:, b.argmax()].tolist()
+        near = b.near(best, self.window_cells, self.window_bins)
+        f, index = (b.fields, b.index) if near is None else (b.fields[:, near], b.index[:, near])
+        theta = index[2] * s.bin_width + f[MT]
+        rows = np.stack([s.xs[index[0]] + f[MX], s.ys[index[1]] + f[MY], np.sin(theta),
+                         np.cos(theta), np.ones_like(theta)])
+        return rows.dot(f[W]).tolist()
+
+    def _window_sums_small(self):
+        """_window_sums() on floats, state by state (a belief of at most SMALL states)."""
+        b, s = self.state, self.states
+        columns = b.fields.T.tolist()
+        index = b.index.T.tolist()
+        weights = [column[W] for column in columns]
+        best = index[weights.index(max(weights))]
+        cells, bins, nk = self.window_cells, self.window_bins, s.nk
+        bi, bj, bk = best
+        xs, ys, width = self._xs, self._ys, s.bin_width
+        x = y = sin = cos = total = 0.0
+        for (p, mx, my, mt, *_), (i, j, k) in zip(columns, index):
+            if (abs(i - bi) <= cells and abs(j - bj) <= cells
+                    and abs((k - bk + nk // 2) % nk - nk // 2) <= bins):
+                theta = k * width + mt
+                x += (xs[i] + mx) * p
+                y += (ys[j] + my) * p
+                sin += math.sin(theta) * p
+                cos += math.cos(theta) * p
+                total += p
+        return x, y, sin, cos, total
+
+    def _uniform_mean(self):
+        """The mean pose of the floor alone, uniform over its window and every heading: the
+        window's centre, heading 0 (a uniform heading has no mean; covariance() gives its
+        variance, a full turn's)."""
+        i0, i1, j0, j1 = self.state.window
+        s = self.states
+        return (s.x_min + 0.5 * (i0 + i1) * s.cell, s.y_min + 0.5 * (j0 + j1) * s.cell, 0.0)
 
     def covariance(self):
         """The 3 x 3 covariance of the estimate's pose now (x, y, heading): the belief's listed
