@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from lab4.common.child_process import stop_group
+from lab4.common.child_process import pid_alive, stop_group
 
 # A front end that starts a worker in its group, prints the worker's pid and waits for it. With
 # 'stubborn' both ignore SIGINT.
@@ -22,14 +22,6 @@ worker = subprocess.Popen([sys.executable, '-c', 'import signal, sys, time\\n'
 print(worker.pid, flush=True)
 worker.wait()
 '''
-
-
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
 
 
 @pytest.fixture
@@ -56,9 +48,9 @@ def start():
 
 def _gone(pid, within=5.0):
     deadline = time.monotonic() + within
-    while _alive(pid) and time.monotonic() < deadline:
+    while pid_alive(pid) and time.monotonic() < deadline:
         time.sleep(0.05)
-    return not _alive(pid)
+    return not pid_alive(pid)
 
 
 def test_sigint_stops_the_front_end_and_its_worker(start):
@@ -79,6 +71,6 @@ def test_a_worker_left_by_a_front_end_that_died_is_stopped_too(start):
     front, worker = start('plain')
     front.kill()
     front.wait()
-    assert _alive(worker)
+    assert pid_alive(worker)
     stop_group(front, 5.0)
     assert _gone(worker)

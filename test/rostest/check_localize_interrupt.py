@@ -16,6 +16,7 @@ import rosgraph
 from xmlrpc.client import ServerProxy
 
 from lab4.common.atomic_file import partial_path
+from lab4.common.child_process import pid_alive
 from lab4.localization.trajectory_log import read_trajectory
 from lab4.msg import PoseEstimate
 from localize_run import remove_run_files
@@ -29,14 +30,6 @@ def _node_pid(name):
     code, _, pid = ServerProxy(uri).getPid(rospy.get_name())
     assert code == 1, 'no pid from %s' % name
     return pid
-
-
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
 
 
 class TestLocalizeInterrupt(unittest.TestCase):
@@ -54,9 +47,9 @@ class TestLocalizeInterrupt(unittest.TestCase):
         pid = _node_pid(NODE)
         os.kill(pid, signal.SIGINT)
         deadline = time.monotonic() + 20.0
-        while _alive(pid) and time.monotonic() < deadline:
+        while pid_alive(pid) and time.monotonic() < deadline:
             time.sleep(0.05)
-        cls.exited = not _alive(pid)
+        cls.exited = not pid_alive(pid)
 
     @classmethod
     def tearDownClass(cls):

@@ -30,6 +30,7 @@ import tempfile
 import threading
 
 from lab4.common import interruption
+from lab4.common.child_process import pid_alive
 from lab4.common.paths import make_parent_folder
 
 PARTIAL = '.partial'
@@ -125,16 +126,6 @@ def _host():
     return socket.gethostname().replace('/', '_') or 'localhost'
 
 
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:             # another user's process: alive
-        pass
-    return True
-
-
 def _remove_orphans(folder, name, ext):
     """Remove the temporaries of `name` left by writers of this host that no longer run."""
     orphan = re.compile(r'\.%s\.%s-(\d+)\.[^.]+\.part%s$' % (re.escape(name), re.escape(_host()), re.escape(ext)))
@@ -144,7 +135,7 @@ def _remove_orphans(folder, name, ext):
         return
     for entry in entries:
         match = orphan.match(entry)
-        if match and not _alive(int(match.group(1))):
+        if match and not pid_alive(int(match.group(1))):
             try:
                 os.remove(os.path.join(folder, entry))
             except OSError:

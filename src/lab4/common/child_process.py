@@ -11,6 +11,17 @@ import signal
 import time
 
 
+def pid_alive(pid):
+    """True while a process `pid` exists on this machine (another user's counts: it exists)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        pass
+    return True
+
+
 def _group_alive(process):
     if process.poll() is None:
         return True

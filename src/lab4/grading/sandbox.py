@@ -27,6 +27,8 @@ import tempfile
 import time
 from collections import Counter
 
+from lab4.common.child_process import pid_alive
+
 BUBBLEWRAP, LIMITS_ONLY = 'bubblewrap', 'limits'
 # Read-only system files outside /usr: the dynamic linker's cache, the alternatives that point at
 # BLAS, matplotlib's rc file and the font configuration.
@@ -78,16 +80,6 @@ def run_folder(prefix=RUN_PREFIX):
     return os.path.realpath(tempfile.mkdtemp(prefix='%s%d-' % (prefix, os.getpid()), dir=_runs_parent()))
 
 
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:
-        return True
-    return True
-
-
 def remove_stale_runs():
     """Remove what graders killed without their cleanup left of their runs here: the folders of
     runs whose grader process is gone and, for a run of a user of its own (the grader was root),
@@ -96,7 +88,7 @@ def remove_stale_runs():
     for name in os.listdir(parent):
         match = re.match(r'%s(\d+)-' % RUN_PREFIX, name)
         path = os.path.join(parent, name)
-        if not match or _alive(int(match.group(1))):
+        if not match or pid_alive(int(match.group(1))):
             continue
         try:
             uid = os.lstat(path).st_uid
