@@ -387,24 +387,30 @@ class Task1Controller(object):
                         lambda seen: self._spin_sign(seen, expected_cell, next_direction))
         return self._enter(*look)
 
-    def _likelihood(self, scan, ranges, heading, offset=(0.0, 0.0)):
+    def _sightings(self, scan):
+        """expected_sightings (expected, known) for the looks of `scan`."""
+        model = self.robot.model
+        return expected_sightings(self.world, self.view, scan.headings, model.camera_fov, model.lens_offset)
+
+    def _likelihood(self, scan, ranges, heading, offset=(0.0, 0.0), measured=None, sightings=None):
         """P(lidar scan, landmarks | cell): the scan against the map, times the landmark
-        distances and the sightings the camera's looks expect (lab4.tasks.landmark_model)."""
-        s, model = self.settings, self.robot.model
-        expected, known = expected_sightings(self.world, self.view, scan.headings, model.camera_fov, model.lens_offset)
-        measured = self.scan_model.ranges_from_centre(ranges, lidar_ray_angles(len(ranges)), math.radians(heading), offset)
-        fit = self.scan_model.log_likelihood(measured)
+        distances and the sightings the camera's looks expect (lab4.tasks.landmark_model).
+        `measured` (scan.distances()) and `sightings` (_sightings), when the caller has them."""
+        s = self.settings
+        expected, known = self._sightings(scan) if sightings is None else sightings
+        rays = self.scan_model.ranges_from_centre(ranges, lidar_ray_angles(len(ranges)), math.radians(heading), offset)
+        fit = self.scan_model.log_likelihood(rays)
         walls = SCAN_FLOOR + np.exp(fit - fit.max())
-        return walls * walk_likelihood(self.distances, scan.distances(), s.track_sigma, expected,
-                                       s.visibility_mismatch, known=known)
+        return walls * walk_likelihood(self.distances, scan.distances() if measured is None else measured,
+                                       s.track_sigma, expected, s.visibility_mismatch, known=known)
 
     def _enter(self, scan, ranges, heading, offset=(0.0, 0.0)):
         """Update the walk belief with one entry's measurement and report the entry; the best cell."""
-        s, model = self.settings, self.robot.model
-        measured = scan.distances()
-        expected, known = expected_sightings(self.world, self.view, scan.headings, model.camera_fov, model.lens_offset)
-        probs = normalise(cell_likelihood(self.distances, measured, s.sigma, expected, s.visibility_mismatch, known))
-        self.belief.update(self._likelihood(scan, ranges, heading, offset), lost=LOST)
+        s = self.settings
+        measured, sightings = scan.distances(), self._sightings(scan)
+        probs = normalise(cell_likelihood(self.distances, measured, s.sigma, sightings[0], s.visibility_mismatch,
+                                          sightings[1]))
+        self.belief.update(self._likelihood(scan, ranges, heading, offset, measured, sightings), lost=LOST)
         ties = self.belief.best_cells()
         cell = ties[0]
         self.offset = self.scan_model.offset(ranges, math.radians(heading), cell)
