@@ -49,10 +49,12 @@ class ScanModel(object):
         self.sigma, self.outlier, self.max_range = float(sigma), float(outlier), float(max_range)
         self.angles = np.arange(n_angles) * (2.0 * math.pi / n_angles)
         edges, circles = wall_edges(world.walls), landmark_circles(world.landmarks)
-        expected = np.array([cast_rays(x, y, self.angles, edges, circles) for x, y in world.cell_centers()])
-        self.expected = np.minimum(expected.reshape(-1, n_angles), self.max_range)
-        # Ranges east, north, west and south of every centre, for `offset`.
-        self.axes = np.array([cast_rays(x, y, AXIS_ANGLES, edges, circles) for x, y in world.cell_centers()])
+        # The model angles' ranges, then those east, north, west and south (for `offset`), of every
+        # centre: one cast per centre.
+        rays = np.concatenate([self.angles, AXIS_ANGLES])
+        ranges = np.array([cast_rays(x, y, rays, edges, circles) for x, y in world.cell_centers()]).reshape(-1, rays.size)
+        self.expected = np.minimum(ranges[:, :n_angles], self.max_range)
+        self.axes = ranges[:, n_angles:]
 
     def ranges_from_centre(self, ranges, ray_angles, heading, offset=(0.0, 0.0)):
         """(n_angles,) range at each model angle from the cell centre, from a scan whose rays
