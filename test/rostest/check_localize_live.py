@@ -7,7 +7,6 @@ odometry of its step is that step's estimate.
 
 Under /use_sim_time the clock stops with the bag, so this checker waits in wall time."""
 import math
-import time
 import unittest
 
 import numpy as np
@@ -22,7 +21,7 @@ from lab4.localization.settings import load_params
 from lab4.localization.tag_map import load_tags
 from lab4.msg import PoseEstimate
 from lab4.nodes.localization_display import map_to_odom
-from localize_run import remove_run_files
+from localize_run import remove_run_files, wait_until_quiet
 
 CM = 0.01
 
@@ -48,25 +47,13 @@ class Recorder(object):
     def _tf(self, msg):
         self.tf.extend(t for t in msg.transforms if t.header.frame_id == 'map')
 
-    def wait(self, quiet=3.0, limit=80.0):
-        """Until the estimates stopped coming for `quiet` s of wall time."""
-        deadline = time.monotonic() + limit
-        seen, since = -1, time.monotonic()
-        while time.monotonic() < deadline:
-            n = len(self.estimates)
-            if n != seen:
-                seen, since = n, time.monotonic()
-            elif n and time.monotonic() - since > quiet:
-                return
-            time.sleep(0.1)
-
 
 class TestLocalizeLive(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
         cls.rec = Recorder()
-        cls.rec.wait()
+        wait_until_quiet(lambda: len(cls.rec.estimates), quiet=3.0, limit=80.0, wall=True)
         # Bag mode's series: the filter in-process over the bag's events in stamp order.
         localizer = build(load_params(), load_tags(rospy.get_param('~tags')))
         cls.steps, cls.covariances, cls.map_odom = [], [], []

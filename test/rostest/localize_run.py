@@ -2,22 +2,25 @@
 files it leaves. Imported as a sibling module: a checker runs as a script from this folder, so
 the folder is on sys.path."""
 import os
+import time
 
 import rospy
 
 
-def wait_until_quiet(count, quiet=2.0, limit=60.0):
+def wait_until_quiet(count, quiet=2.0, limit=60.0, wall=False):
     """Until `count()` has grown and then not changed for `quiet` s (the bag is done), at most
-    `limit` s."""
-    deadline = rospy.get_time() + limit
-    seen, since = -1, rospy.get_time()
-    while rospy.get_time() < deadline and not rospy.is_shutdown():
+    `limit` s; of ROS time, or with `wall` of wall time (under /use_sim_time the clock stops
+    with the bag)."""
+    now, sleep = (time.monotonic, time.sleep) if wall else (rospy.get_time, rospy.sleep)
+    deadline = now() + limit
+    seen, since = -1, now()
+    while now() < deadline and not rospy.is_shutdown():
         n = count()
         if n != seen:
-            seen, since = n, rospy.get_time()
-        elif n and rospy.get_time() - since > quiet:
+            seen, since = n, now()
+        elif n and now() - since > quiet:
             return
-        rospy.sleep(0.1)
+        sleep(0.1)
 
 
 def remove_run_files(csv_path):
