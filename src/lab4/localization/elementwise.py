@@ -23,8 +23,8 @@ SMALL = 24
 
 
 class Arrays(object):
-    """The functions the formulas use, for numpy arrays: numpy's own, the sums over the states,
-    and the normal distribution's CDF."""
+    """The functions the formulas use, for numpy arrays: numpy's own and the normal
+    distribution's CDF."""
     sqrt = staticmethod(np.sqrt)
     exp = staticmethod(np.exp)
     cos = staticmethod(np.cos)
@@ -32,8 +32,6 @@ class Arrays(object):
     arctan2 = staticmethod(np.arctan2)
     maximum = staticmethod(np.maximum)
     rint = staticmethod(np.rint)
-    dot = staticmethod(np.dot)
-    total = staticmethod(np.add.reduce)
 
     _table = None
 
@@ -58,7 +56,7 @@ class Arrays(object):
 
 
 class Floats(object):
-    """The same for Python floats (one state: its sums are itself)."""
+    """The same for Python floats (one state)."""
     sqrt = staticmethod(math.sqrt)
     exp = staticmethod(math.exp)
     cos = staticmethod(math.cos)
@@ -67,14 +65,6 @@ class Floats(object):
     maximum = staticmethod(max)
     # Halves to even, as np.rint.
     rint = staticmethod(round)
-
-    @staticmethod
-    def dot(a, b):
-        return a * b
-
-    @staticmethod
-    def total(a):
-        return a
 
     @staticmethod
     def ndtr(x):
