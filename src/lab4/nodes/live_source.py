@@ -200,10 +200,10 @@ class LiveSource(object):
     def _odometry_event(self, msg):
         self._seen_frames = (msg.header.frame_id, msg.child_frame_id)
         base = self.frame_ids[1]
-        if base and msg.child_frame_id.lstrip('/') != base and 'base' not in self._warned:
-            self._warned.add('base')
-            self.warn('%s is the odometry of %s, not of ~base_frame_id %s: the estimate is the '
-                      "pose of the odometry's frame" % (self.odom_topic, msg.child_frame_id, base))
+        if base and msg.child_frame_id.lstrip('/') != base:
+            self._warn_once('base', '%s is the odometry of %s, not of ~base_frame_id %s: the '
+                            "estimate is the pose of the odometry's frame"
+                            % (self.odom_topic, msg.child_frame_id, base))
         caller = msg._connection_header.get('callerid', '') if msg._connection_header else ''
         last = self._last_seq.get(caller)
         if last is not None and msg.header.seq > last + 1:
