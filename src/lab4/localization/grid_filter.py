@@ -387,9 +387,7 @@ class GridFilter(Localizer):
             cell = self.states.cell
             return np.diag([((i1 - i0) * cell) ** 2 / 12.0, ((j1 - j0) * cell) ** 2 / 12.0,
                             (2.0 * math.pi) ** 2 / 12.0])
-        if self._local is None:
-            self._local = self._belief_estimate()
-        local = self._local[1]
+        local = self._estimated()[1]
         covariance = b.moments(local)[1]
         dx, dy, _ = self.pending
         c, s = math.cos(local[2]), math.sin(local[2])

@@ -163,9 +163,7 @@ class Localizer(object):
         the nearest edge cell. A belief with no most likely cell (the grid filter's uniform
         one: global mode before its first measurement, after global_localization) gives the
         index NO_CELL and its mean pose, which the pending motion does not move."""
-        if self._local is None:
-            self._local = self._belief_estimate()
-        centre, local, probability = self._local
+        centre, local, probability = self._estimated()
         if centre is None:
             return NO_CELL, local, probability
         pending = self.pending
@@ -180,13 +178,17 @@ class Localizer(object):
     def _world_pose(self, pending):
         """The world pose estimate now (estimate()'s pose), `pending` the motion not yet
         applied."""
-        if self._local is None:
-            self._local = self._belief_estimate()
-        centre, local, _ = self._local
+        centre, local, _ = self._estimated()
         if centre is None:
             return local
         x, y, theta = compose(local, pending)
         return x, y, math.atan2(math.sin(theta), math.cos(theta))
+
+    def _estimated(self):
+        """_belief_estimate() of the belief as it is now, made once until a step changes it."""
+        if self._local is None:
+            self._local = self._belief_estimate()
+        return self._local
 
     def _step(self, kind, stamp, detections, prior=None):
         self.counts['steps'] += 1
