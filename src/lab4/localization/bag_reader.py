@@ -20,7 +20,7 @@ from collections import namedtuple
 
 from lab4.common.command_files import file_problem
 from lab4.localization.apriltag_msg import MD5SUM as APRILTAG_MD5
-from lab4.localization.transformation import camera2Robot
+from lab4.localization.transformation import robot_frame_tag
 
 DEFAULT_TOPICS = dict(odom_topic='/odom', tag_topic='/tag_detections')
 # One odometry pose in the odom frame: stamp in seconds, yaw in radians.
@@ -292,8 +292,8 @@ def _tag_event(counts, stamp, detections):
         counts['empty_tag_arrays'] += 1
         return None
     tags = []
-    for tag_id, cx, cy, cz in detections:
-        tag = (int(tag_id),) + tuple(float(v) for v in camera2Robot(cx, cy, cz))
+    for detection in detections:
+        tag = robot_frame_tag(*detection)
         if _finite(*tag[1:]):
             tags.append(tag)
         else:

@@ -12,10 +12,15 @@ def camera2Robot(camera_x, camera_y, camera_z):
     return camera_z, -camera_x, camera_y
 
 
+def robot_frame_tag(tag_id, camera_x, camera_y, camera_z):
+    """(id, x, y, z) in the robot frame of tag `tag_id` seen at (camera_x, camera_y, camera_z)."""
+    return (int(tag_id),) + tuple(float(v) for v in camera2Robot(camera_x, camera_y, camera_z))
+
+
 def transform_tags_to_robot_frame(detections):
     """Return [(id, x, y, z)] in the robot frame for AprilTagDetection messages."""
     result = []
     for detection in detections:
         p = detection.pose.pose.position
-        result.append((int(detection.id),) + tuple(float(v) for v in camera2Robot(p.x, p.y, p.z)))
+        result.append(robot_frame_tag(detection.id, p.x, p.y, p.z))
     return result
