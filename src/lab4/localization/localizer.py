@@ -21,13 +21,12 @@ import numpy as np
 from lab4.common.pose2d import between, compose
 from lab4.localization.bag_reader import OdomEvent
 from lab4.localization.grid import GridError
-from lab4.localization.measurement_model import reprojection_residuals, to_frame
+from lab4.localization.measurement_model import TURN, reprojection_residuals, to_frame
 
 # lab4.bag's start in the tag map's world frame (x m, y m, heading rad), and with the heading in
 # degrees as the command lines take it.
 START = (1.65, 0.15, math.radians(90.0))
 START_DEG = (START[0], START[1], math.degrees(START[2]))
-TURN = 2.0 * math.pi
 # The index estimate() gives when the belief has no most likely cell (cells are 1-based).
 NO_CELL = (0, 0, 0)
 
