@@ -188,9 +188,9 @@ class LiveSource(object):
                       'same messages)' % (dropped, MOST_WAITING))
         while self._inbox:
             kind, msg, arrival = self._inbox.popleft()
+            self._gaps.add(arrival)
             started = time.perf_counter()
             event = self._odometry_event(msg) if kind == ODOM else self._tag_event(msg)
-            self._gaps.add(arrival)
             decoding = time.perf_counter() - started
             if event is None:
                 self._seconds.add(decoding)
