@@ -21,13 +21,12 @@ import numpy as np
 from lab4.common.pose2d import between, compose
 from lab4.localization.bag_reader import OdomEvent
 from lab4.localization.grid import GridError
-from lab4.localization.measurement_model import reprojection_residuals, to_frame
+from lab4.localization.measurement_model import TURN, reprojection_residuals, to_frame
 
 # lab4.bag's start in the tag map's world frame (x m, y m, heading rad), and with the heading in
 # degrees as the command lines take it.
 START = (1.65, 0.15, math.radians(90.0))
 START_DEG = (START[0], START[1], math.degrees(START[2]))
-TURN = 2.0 * math.pi
 # The index estimate() gives when the belief has no most likely cell (cells are 1-based).
 NO_CELL = (0, 0, 0)
 
@@ -163,9 +162,7 @@ class Localizer(object):
         the nearest edge cell. A belief with no most likely cell (the grid filter's uniform
         one: global mode before its first measurement, after global_localization) gives the
         index NO_CELL and its mean pose, which the pending motion does not move."""
-        if self._local is None:
-            self._local = self._belief_estimate()
-        centre, local, probability = self._local
+        centre, local, probability = self._estimated()
         if centre is None:
             return NO_CELL, local, probability
         pending = self.pending
@@ -180,13 +177,17 @@ class Localizer(object):
     def _world_pose(self, pending):
         """The world pose estimate now (estimate()'s pose), `pending` the motion not yet
         applied."""
-        if self._local is None:
-            self._local = self._belief_estimate()
-        centre, local, _ = self._local
+        centre, local, _ = self._estimated()
         if centre is None:
             return local
         x, y, theta = compose(local, pending)
         return x, y, math.atan2(math.sin(theta), math.cos(theta))
+
+    def _estimated(self):
+        """_belief_estimate() of the belief as it is now, made once until a step changes it."""
+        if self._local is None:
+            self._local = self._belief_estimate()
+        return self._local
 
     def _step(self, kind, stamp, detections, prior=None):
         self.counts['steps'] += 1
