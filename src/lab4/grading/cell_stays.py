@@ -17,22 +17,20 @@ class CellStays(object):
         self.stays = []
         self.current = None
 
-    def _inside(self, x, y):
-        """The cell (x, y) is at least the margin inside, or None."""
-        cell = self.world.cell_at(x, y)
-        if cell is None:
-            return None
+    def _inside(self, cell, x, y):
+        """`cell` (the one holding (x, y)) if (x, y) is at least the margin inside it, else None."""
         cx, cy = self.world.cell_center(cell)
         half = 0.5 * self.world.cell_size - self.inset
         return cell if abs(x - cx) <= half and abs(y - cy) <= half else None
 
     def update(self, t, x, y):
         """The GPS position (x, y) at simulated time t (s)."""
-        if self.world.cell_at(x, y) is None:
+        cell = self.world.cell_at(x, y)
+        if cell is None:
             self.current = None
             return
-        here = self.current is not None and self.stays[self.current][0] == self.world.cell_at(x, y)
-        entered = None if here else self._inside(x, y)
+        here = self.current is not None and self.stays[self.current][0] == cell
+        entered = None if here else self._inside(cell, x, y)
         if entered is not None:
             self.stays.append([entered, t, t, x, y])
             self.current = len(self.stays) - 1
