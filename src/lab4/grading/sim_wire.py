@@ -19,7 +19,7 @@ import numpy as np
 
 from lab4.fairis.session import RunAborted
 from lab4.maze.lockstep_robot import LockstepRobot
-from lab4.maze.state_bytes import read_state
+from lab4.maze.state_bytes import STATE_FIELDS, read_state
 from lab4.maze.world import StartPose
 
 START, STEP, TELEPORT, TRUTH, GO_TO_START, FINISH = range(1, 7)
@@ -94,8 +94,7 @@ class Link(object):
 
 class PipeState(object):
     """One reply's sensors (lab4.maze.state_bytes.read_state fills it)."""
-    __slots__ = ('header_stamp', 'frame_id', 'step', 'lidar', 'compass', 'heading', 'encoders', 'distances',
-                 'gps', 'pose', 'recognitions', 'collisions', 'ended')
+    __slots__ = STATE_FIELDS
 
 
 class PipeRobot(LockstepRobot):
