@@ -28,6 +28,7 @@ from lab4.grading.limits import MB, Limits
 from lab4.grading.run_entry import die_with
 from lab4.grading.sim_wire import (CONTROLLER_STATUSES, FINISH, FRAME_ID, GO_TO_START, PLACE, START, STARTING, STEP,
                                    STEPPING, TELEPORT, TRUTH, TRUTH_KINDS, ProtocolError, Reader, read_request, reply)
+from lab4.maze.drive import clamp_wheel_velocity
 from lab4.maze.robot_api import TIMESTEP_MS
 from lab4.maze.robots import ROBOTS
 from lab4.maze.simulation import STEP_SECONDS
@@ -105,12 +106,12 @@ def _controller_end(body):
 
 def _wheels(session, data):
     """Set the wheel velocities of a request's bytes, clamped to the robot's maximum."""
+    model = session.use_model()
     wheels = np.frombuffer(data, dtype='<f8') if len(data) % 8 == 0 else None
-    if wheels is None or wheels.size != len(session.use_model().wheel_names) or not np.isfinite(wheels).all():
-        raise ProtocolError('wheel velocities that are not %d finite numbers' % len(session.use_model().wheel_names))
+    if wheels is None or wheels.size != len(model.wheel_names) or not np.isfinite(wheels).all():
+        raise ProtocolError('wheel velocities that are not %d finite numbers' % len(model.wheel_names))
     for wheel, velocity in enumerate(wheels):
-        session.set_wheel(wheel, min(max(float(velocity), -session.model.max_wheel_velocity),
-                                     session.model.max_wheel_velocity))
+        session.set_wheel(wheel, clamp_wheel_velocity(velocity, model.max_wheel_velocity)[0])
 
 
 class Host(object):
