@@ -130,11 +130,11 @@ def result_problem(result, n_cells=None):
     return ', '.join(name for name, good in fields.items() if not good)
 
 
-def _world_cells(spec, stage):
-    """The number of cells of the run's world, from the staged copy."""
+def _world_arg(spec, root):
+    """The run's world as a command line gives it: its file's copy in root/world when the spec
+    carries the file, else the package world's name."""
     world = spec['world']
-    return load_world(os.path.join(stage, 'world', world['file']) if world.get('content') is not None
-                      else world['ref']).n_cells
+    return os.path.join(root, 'world', world['file']) if world.get('content') is not None else world['ref']
 
 
 def _signal_name(number):
@@ -163,12 +163,7 @@ def _without_result(code, limits):
 def runner_argv(spec, run_dir):
     """The fairis runner's command line of the run (lab4.fairis.runner)."""
     folder = os.path.join(run_dir, 'submission')
-    world = spec['world']
-    if world.get('content') is not None:
-        world_arg = os.path.join(run_dir, 'world', world['file'])
-    else:
-        world_arg = world['ref']
-    argv = [os.path.join(folder, spec['controller']), '--world', world_arg,
+    argv = [os.path.join(folder, spec['controller']), '--world', _world_arg(spec, run_dir),
             '--start', 'index:%d' % (spec['start'] - 1), '--seed', str(spec['seed'] + spec['start']),
             '--noise', spec['noise'], '--max-time', repr(float(spec['max_time'])),
             '--log', os.path.join(run_dir, 'run.csv'), '--robot', spec['robot']]
@@ -184,11 +179,8 @@ def host_spec(spec, host_dir):
     world = spec['world']
     if world.get('content') is not None:
         _write_tree(os.path.join(host_dir, 'world'), {world['file']: world['content']})
-        world_arg = os.path.join(host_dir, 'world', world['file'])
-    else:
-        world_arg = world['ref']
-    return {'world': world_arg, 'start': 'index:%d' % (spec['start'] - 1), 'seed': spec['seed'] + spec['start'],
-            'noise': spec['noise'], 'max_time': float(spec['max_time']), 'limits': spec['limits'],
+    return {'world': _world_arg(spec, host_dir), 'start': 'index:%d' % (spec['start'] - 1),
+            'seed': spec['seed'] + spec['start'], 'noise': spec['noise'], 'max_time': float(spec['max_time']), 'limits': spec['limits'],
             'grader_pid': os.getpid()}
 
 
@@ -209,7 +201,8 @@ def execute_run(spec, stop=None):
         _write_tree(os.path.join(stage, 'submission'), spec['files'])
         if spec['world'].get('content') is not None:
             _write_tree(os.path.join(stage, 'world'), {spec['world']['file']: spec['world']['content']})
-        n_cells = _world_cells(spec, stage)     # read before the run starts (without bubblewrap it could change it)
+        # The world's cells, read before the run starts (without bubblewrap it could change the copy).
+        n_cells = load_world(_world_arg(spec, stage)).n_cells
         # The sandbox's files are in its folder, the trusted side's in the grader's own.
         paths = {name: os.path.join(run_dir, name) for name in ('output.txt', 'errors.txt')}
         paths.update({name: os.path.join(host_dir, name) for name in ('result.json', 'heartbeat', 'host.txt')})
