@@ -113,15 +113,15 @@ def classify(outcome, folder, limits):
         return 'error', outcome.aborted
     if isinstance(err, SystemExit):
         return ('exit', 'sys.exit(%r)' % (err.code,)) if outcome.status else ('ok', outcome.outcome)
+    line = own_line(err, folder) if err is not None else ''
     if isinstance(err, MemoryError):
         return 'memory', 'MemoryError over the memory limit of %d MiB%s' % (
-            limits.memory_mb, ' (%s)' % own_line(err, folder) if own_line(err, folder) else '')
+            limits.memory_mb, ' (%s)' % line if line else '')
     if err is not None:
         text = (err.msg if isinstance(err, SyntaxError) else str(err)).strip().splitlines()
         detail = '%s%s' % (type(err).__name__, ': %s' % text[0] if text else '')
         if isinstance(err, BlockingIOError):
             detail += ' (over the process limit of %d?)' % limits.processes
-        line = own_line(err, folder)
         return 'error', detail + (' at %s' % line if line else '')
     if outcome.status == 0:
         return 'ok', outcome.outcome
