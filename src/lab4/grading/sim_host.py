@@ -53,8 +53,9 @@ class RunRecord(object):
         if self.stays is None:
             self.session, self.stays = session, CellStays(session.world)
         x, y = session.robot.get_gps()[:2]
-        self.stays.update(session.time(), x, y)
-        os.pwrite(self.spec['heartbeat_fd'], ('%15.3f\n' % session.time()).encode(), 0)
+        now = session.time()
+        self.stays.update(now, x, y)
+        os.pwrite(self.spec['heartbeat_fd'], ('%15.3f\n' % now).encode(), 0)
 
     def printed(self, text):
         """Text the controller printed on stdout since its request before: its lines, now."""
