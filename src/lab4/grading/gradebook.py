@@ -116,7 +116,8 @@ class Gradebook(object):
                 continue
             worst = rubric_module.worst_run(rows, task, self.rubric)
             key = (s.name, worst['world'], worst['start'])
-            watch = ['%s start %d (%s)' % (r['world'], r['start'], self.trouble(r)) for r in rows if self.trouble(r)]
+            troubles = ((r, self.trouble(r)) for r in rows)
+            watch = ['%s start %d (%s)' % (r['world'], r['start'], why) for r, why in troubles if why]
             first = rows[0]
             first_key = (s.name, first['world'], first['start'])
             entries.append({
@@ -146,8 +147,9 @@ class Gradebook(object):
                     'runs of its points times the share of it a run shows.' % (
                         self.rubric['file'], ', '.join('%s %g' % kv for kv in self.rubric[task].items()),
                         self.rubric['collision_points'], self.rubric['collision_cap'])]
-        if rubric_module.placeholder_warning(self.rubric):
-            settings.insert(0, 'WARNING: %s.' % rubric_module.placeholder_warning(self.rubric))
+        warning = rubric_module.placeholder_warning(self.rubric)
+        if warning:
+            settings.insert(0, 'WARNING: %s.' % warning)
         return write_page(self.args.out, title, settings, grade_columns(task), grades, self.page_entries(dict(specs)))
 
     def trouble(self, row):
