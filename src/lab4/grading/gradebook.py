@@ -159,8 +159,7 @@ class Gradebook(object):
             why.append(row['status'])
         if row['collisions']:
             why.append('%d collisions' % row['collisions'])
-        goal = row['full_coverage_s'] if self.args.task == '1' else row['fifteen_cells_s']
-        if goal == '':
+        if row['%s_s' % GOAL[self.args.task]] == '':
             why.append('goal missed')
         if self.args.task == '2' and row['needless_revisits']:
             why.append('%d needless revisits' % row['needless_revisits'])
